@@ -1,0 +1,169 @@
+"""Case builder: a validated CaseCfg -> geometry, discretisation, model, loading, criterion, time step.
+
+Every check that needs the discretised body (empty body, empty node set, pre-crack outside the body,
+unknown criterion, unstable dt) happens here, before anything is written.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString
+
+from . import geometry as g
+from .config import CaseCfg, ShapeCfg
+from .criteria import CriterionContext, FailureCriterion
+from .discretization import Discretization, discretize
+from .errors import ConfigError, PdfailError
+from .loads import Constraint, Loading, NodalLoad, TimeFunction, traction_to_body_force
+from .materials import Material
+from .model import Model, build_model
+from .plugins import get_criterion
+from .solver import Simulation, steps_for
+
+COMPONENTS = {"x": (0,), "y": (1,), "both": (0, 1)}
+
+
+def make_shape(cfg: ShapeCfg) -> g.Shape:
+    t = cfg.type
+    if t == "rectangle":
+        return g.Rectangle(cfg.min[0], cfg.min[1], cfg.max[0], cfg.max[1])
+    if t == "circle":
+        return g.Circle(cfg.center[0], cfg.center[1], cfg.radius)
+    if t == "half_disc":
+        return g.HalfDisc(cfg.center[0], cfg.center[1], cfg.radius, cfg.angle_deg)
+    if t == "polygon":
+        return g.Polygon(tuple(map(tuple, cfg.points)))
+    if t == "union":
+        return g.Union(tuple(make_shape(p) for p in cfg.parts))
+    if t == "difference":
+        return g.Difference(make_shape(cfg.base), tuple(make_shape(p) for p in cfg.minus))
+    raise AssertionError(t)
+
+
+def node_set_mask(cfg, x: np.ndarray) -> np.ndarray:
+    t = cfg.type
+    px, py = x[:, 0], x[:, 1]
+    if t == "box":
+        return g.Rectangle(cfg.min[0], cfg.min[1], cfg.max[0], cfg.max[1]).contains(px, py)
+    if t == "circle":
+        return g.Circle(cfg.center[0], cfg.center[1], cfg.radius).contains(px, py)
+    if t == "polygon":
+        return g.Polygon(tuple(map(tuple, cfg.points))).contains(px, py)
+    if t == "nearest":
+        return g.nearest_mask(cfg.point[0], cfg.point[1], cfg.k, px, py)
+    raise AssertionError(t)
+
+
+def time_function(cfg) -> TimeFunction:
+    return TimeFunction(cfg.type, cfg.t_ramp or 0.0, tuple(map(tuple, cfg.points or ())))
+
+
+@dataclass
+class BuiltCase:
+    cfg: CaseCfg
+    shape: g.Shape
+    disc: Discretization
+    model: Model
+    node_sets: dict[str, np.ndarray]
+    loading: Loading
+    criterion: FailureCriterion | None
+    dt: float
+    dt_stable: float
+    n_steps: int
+    initial_velocity: tuple[np.ndarray, np.ndarray]
+
+    def simulation(self) -> Simulation:
+        extra = frozenset(self.cfg.output.fields)
+        sim = Simulation(self.model, self.loading, self.criterion, dt=self.dt, damping=self.cfg.damping,
+                         extra_fields=extra)
+        sim.set_velocity(*self.initial_velocity)
+        return sim
+
+
+def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
+    """Discretise and assemble a case; raises ConfigError naming the file and field on bad input."""
+
+    def err(field: str, msg: str) -> ConfigError:
+        return ConfigError(msg, file=file, field=field)
+
+    shape = make_shape(cfg.body)
+    outline = shape.outline()
+    if outline.is_empty or outline.area <= 0:
+        raise err("body", "the body is empty")
+    dc = cfg.discretization
+    cracks = []
+    for i, c in enumerate(cfg.precracks):
+        seg = LineString([c.start, c.end])
+        if not seg.intersects(outline) or seg.intersection(outline).length <= 0:
+            raise err(f"precracks.{i}", f"pre-crack {list(c.start)} -> {list(c.end)} lies outside the body")
+        cracks.append(g.Segment(c.start[0], c.start[1], c.end[0], c.end[1]))
+    try:
+        disc = discretize(shape, dc.spacing, dc.horizon, cfg.thickness, influence=dc.influence,
+                          volume_correction=dc.volume_correction, cracks=cracks)
+    except PdfailError as exc:
+        raise err("discretization" if "dx" in str(exc) or "horizon" in str(exc) else "body", str(exc)) from None
+    mc = cfg.material
+    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0)
+    model = build_model(disc, material, surface_correction=dc.surface_correction)
+
+    sets: dict[str, np.ndarray] = {}
+    for name, sc in cfg.node_sets.items():
+        idx = np.flatnonzero(node_set_mask(sc, disc.x))
+        if len(idx) == 0:
+            raise err(f"node_sets.{name}", "selects no node")
+        sets[name] = idx
+
+    def nodes(field: str, name: str) -> np.ndarray:
+        if name not in sets:
+            known = ", ".join(sets) or "(none)"
+            raise err(field, f"unknown node set {name!r}; defined: {known}")
+        return sets[name]
+
+    constraints: list[Constraint] = []
+    for i, bc in enumerate(cfg.boundary_conditions):
+        idx = nodes(f"boundary_conditions.{i}.set", bc.set)
+        if bc.type in ("velocity", "displacement"):
+            for comp in COMPONENTS[bc.component]:
+                constraints.append(Constraint(idx, comp, bc.type, bc.value, time_function(bc.function)))
+        elif bc.type == "fixed":
+            constraints += [Constraint(idx, 0, "displacement", 0.0), Constraint(idx, 1, "displacement", 0.0)]
+        else:  # roller
+            constraints.append(Constraint(idx, COMPONENTS[bc.component][0], "displacement", 0.0))
+    loads: list[NodalLoad] = []
+    for i, ld in enumerate(cfg.loads):
+        idx = nodes(f"loads.{i}.set", ld.set)
+        value = ld.value if ld.type == "body_force" else traction_to_body_force(ld.value, disc.dx, ld.layers)
+        for comp in COMPONENTS[ld.component]:
+            loads.append(NodalLoad(idx, comp, value, time_function(ld.function)))
+    vx, vy = np.zeros(disc.n_nodes), np.zeros(disc.n_nodes)
+    for i, ic in enumerate(cfg.initial_conditions):
+        idx = nodes(f"initial_conditions.{i}.set", ic.set)
+        for comp in COMPONENTS[ic.component]:
+            (vx, vy)[comp][idx] = ic.value
+    loading = Loading(disc.n_nodes, constraints, loads)
+
+    criterion = None
+    if cfg.criterion is not None:
+        try:
+            cls = get_criterion(cfg.criterion.name)
+        except PdfailError as exc:
+            raise err("criterion.name", str(exc)) from None
+        params = cls.parse_params(cfg.criterion.params, file=file, field="criterion.params")
+        criterion = cls(params)
+        d = disc
+        try:
+            criterion.bind(CriterionContext(material, d.horizon, d.dx, d.thickness, d.influence, d.n_nodes, d.n_bonds))
+        except PdfailError as exc:
+            raise err("criterion", str(exc)) from None
+
+    tc = cfg.time
+    dt_stable = model.stable_dt()
+    dt = tc.dt if tc.dt is not None else tc.safety * dt_stable
+    if dt > dt_stable and not tc.allow_unstable_dt:
+        raise err("time.dt", f"dt {dt:.4g} s exceeds the stable estimate {dt_stable:.4g} s "
+                             "(set time.allow_unstable_dt: true to force it)")
+    n_steps = tc.steps if tc.steps is not None else steps_for(tc.end_time, dt)
+    built = BuiltCase(cfg, shape, disc, model, sets, loading, criterion, dt, dt_stable, n_steps, (vx, vy))
+    return built

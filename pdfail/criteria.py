@@ -1,0 +1,168 @@
+"""The failure-criterion interface that every plugin implements, and the registry built from the hook.
+
+A criterion *proposes* bonds to break from arrays the solver computed for it; the solver applies the
+proposal (irreversibly, to both directions of each pair). See the README's plugin author guide.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from .errors import ConfigError, PdfailError, UnknownCriterion
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pluggy
+
+    from .discretization import Stencil
+    from .materials import Material
+
+#: Fields a criterion may declare in ``needs``; the solver computes only the declared ones.
+FIELDS = frozenset({"stretch", "stress", "bond_work"})
+
+
+class NoParams(BaseModel):
+    """A criterion without parameters."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+@dataclass(frozen=True)
+class CriterionContext:
+    """What a criterion may read once, at :meth:`FailureCriterion.bind` (SI units)."""
+
+    material: "Material"
+    horizon: float
+    dx: float
+    thickness: float
+    influence: str
+    n_nodes: int
+    n_bonds: int
+
+
+@dataclass
+class Fields:
+    """Arrays a criterion reads each step. Do not modify them.
+
+    - ``row_ptr`` (n+1, int64), ``col`` (n_bonds, int32): CSR families of directed bonds (each pair twice);
+    - ``sid`` (n_bonds): stencil id of each bond; ``stencil.xi_x/xi_y/length`` give its reference vector;
+    - ``alive`` (n_bonds, uint8): 1 for intact bonds;
+    - ``stretch`` (n_bonds, float32) when ``"stretch"`` is needed: e/|xi|, 0 for broken bonds;
+    - ``stress`` (3, n) float64 rows sxx, syy, sxy and ``stress_valid`` (n, uint8) when ``"stress"`` is needed;
+    - ``bond_work`` (n_bonds, float64) when ``"bond_work"`` is needed: work of the pair force per V_i V_j (J/m^6).
+    """
+
+    step: int
+    time: float
+    row_ptr: np.ndarray
+    col: np.ndarray
+    sid: np.ndarray
+    stencil: "Stencil"
+    alive: np.ndarray
+    stretch: np.ndarray | None = None
+    stress: np.ndarray | None = None
+    stress_valid: np.ndarray | None = None
+    bond_work: np.ndarray | None = None
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.row_ptr) - 1
+
+    @property
+    def n_bonds(self) -> int:
+        return len(self.col)
+
+
+class FailureCriterion:
+    """Base class of every failure criterion (built-in or third-party).
+
+    Subclasses set:
+
+    - ``name``: unique registry name (used in case files);
+    - ``summary``: one line for ``pdfail criteria``;
+    - ``Params``: a pydantic model with ``extra="forbid"`` (unknown keys are an error);
+    - ``needs``: a subset of :data:`FIELDS`;
+
+    and implement :meth:`propose`; :meth:`bind` is optional (derive thresholds from the material).
+    Decisions must be vectorised over arrays: never loop over bonds in Python.
+    """
+
+    name: ClassVar[str] = ""
+    summary: ClassVar[str] = ""
+    Params: ClassVar[type[BaseModel]] = NoParams
+    needs: ClassVar[frozenset[str]] = frozenset()
+
+    def __init__(self, params: BaseModel | dict[str, Any] | None = None):
+        if isinstance(params, self.Params):
+            self.params = params
+        else:
+            self.params = self.parse_params(params or {})
+        self.context: CriterionContext | None = None
+
+    @classmethod
+    def parse_params(cls, raw: dict[str, Any], *, file: str | None = None, field: str = "params") -> BaseModel:
+        """Validate raw parameters; errors name the criterion and the parameter."""
+        try:
+            return cls.Params.model_validate(raw)
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            loc = ".".join(str(p) for p in err["loc"]) or "(params)"
+            msg = "unknown parameter" if err["type"] == "extra_forbidden" else err["msg"]
+            raise ConfigError(f"criterion {cls.name!r}: {msg}", file=file, field=f"{field}.{loc}") from None
+
+    @classmethod
+    def params_schema(cls) -> dict[str, Any]:
+        return cls.Params.model_json_schema()
+
+    def bind(self, context: CriterionContext) -> None:
+        """Called once before the run with the model's constants; raise PdfailError on a mismatch."""
+        self.context = context
+
+    def propose(self, fields: Fields) -> np.ndarray | None:
+        """Return a boolean mask of shape (n_bonds,) marking bonds to break now, or None if none."""
+        raise NotImplementedError
+
+    def describe(self) -> dict[str, Any]:
+        """Resolved parameters (and derived thresholds) for the run manifest."""
+        return self.params.model_dump()
+
+
+def validate_criterion_class(cls: Any) -> None:
+    """Raise PdfailError if ``cls`` is not a usable criterion class."""
+    if not (isinstance(cls, type) and issubclass(cls, FailureCriterion)):
+        raise PdfailError(f"register() takes a FailureCriterion subclass, got {cls!r}")
+    if not cls.name or not isinstance(cls.name, str):
+        raise PdfailError(f"criterion class {cls.__qualname__} has no name")
+    unknown = set(cls.needs) - FIELDS
+    if unknown:
+        raise PdfailError(f"criterion {cls.name!r} needs unknown fields {sorted(unknown)}; known: {sorted(FIELDS)}")
+    if cls.Params.model_config.get("extra") != "forbid":
+        raise PdfailError(f"criterion {cls.name!r}: Params must set model_config extra='forbid'")
+
+
+def collect_criteria(pm: "pluggy.PluginManager") -> dict[str, type[FailureCriterion]]:
+    """Call the registration hook and return {name: class}; duplicate names are an error naming both."""
+    found: dict[str, type[FailureCriterion]] = {}
+
+    def register(cls: type[FailureCriterion]) -> None:
+        validate_criterion_class(cls)
+        if cls.name in found and found[cls.name] is not cls:
+            other = found[cls.name]
+            raise PdfailError(
+                f"duplicate criterion name {cls.name!r}: {other.__module__}.{other.__qualname__} "
+                f"and {cls.__module__}.{cls.__qualname__}"
+            )
+        found[cls.name] = cls
+
+    pm.hook.pdfail_register_criteria(register=register)
+    return dict(sorted(found.items()))
+
+
+def lookup(registry: dict[str, type[FailureCriterion]], name: str) -> type[FailureCriterion]:
+    """The class registered as ``name``, or UnknownCriterion listing the known names."""
+    try:
+        return registry[name]
+    except KeyError:
+        raise UnknownCriterion(name, list(registry)) from None

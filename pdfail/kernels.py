@@ -1,0 +1,317 @@
+"""Compiled per-bond loops (numba). Nothing else lives here.
+
+Every kernel loops over nodes in parallel and over each node's CSR row serially, so each output
+element is written by one thread in a fixed order: results are bitwise reproducible for a given input,
+whatever the thread count. Bonds are gathered, never scattered.
+
+Notation (REFERENCE §1-3): xi from the stencil, eta = u_j - u_i, Y = xi + eta, e = |Y| - |xi|,
+wv = omega * beta * V per stencil entry (V = dx^2 h).
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+_opts = dict(parallel=True, cache=True, fastmath=False, nogil=True)
+
+
+@nb.njit(**_opts)
+def weighted_volume(row_ptr, sid, alive, s_wv, s_len, out_m):
+    """m_i = sum_j omega |xi|^2 beta V over intact bonds (REFERENCE §2, discrete sum)."""
+    for i in nb.prange(len(out_m)):
+        acc = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                acc += s_wv[s] * s_len[s] * s_len[s]
+        out_m[i] = acc
+
+
+@nb.njit(**_opts)
+def dilatation(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, theta):
+    """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2)."""
+    for i in nb.prange(len(theta)):
+        uxi, uyi = ux[i], uy[i]
+        acc = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                yx = s_xi_x[s] + ux[j] - uxi
+                yy = s_xi_y[s] + uy[j] - uyi
+                L = s_len[s]
+                acc += s_wv[s] * L * (math.sqrt(yx * yx + yy * yy) - L)
+        theta[i] = two_f * inv_m[i] * acc
+
+
+@nb.njit(**_opts)
+def dilatation_and_stress(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
+                          C11, C12, G, rcond_min, theta, sxx, syy, sxy, valid):
+    """theta_i fused with the correspondence shape tensor K, deformation gradient F = N K^-1 and the
+    small-strain Hooke stress (paper eqs. 10-13; REFERENCE §3), all over intact bonds.
+
+    sigma_xx = C11 exx + C12 eyy, sigma_yy = C12 exx + C11 eyy, sigma_xy = 2 G exy. A node whose K has
+    eigenvalue ratio below ``rcond_min`` gets valid = 0 and zero stress.
+    """
+    for i in nb.prange(len(theta)):
+        uxi, uyi = ux[i], uy[i]
+        acc = 0.0
+        kxx = 0.0
+        kxy = 0.0
+        kyy = 0.0
+        nxx = 0.0
+        nxy = 0.0
+        nyx = 0.0
+        nyy = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                xx = s_xi_x[s]
+                xy = s_xi_y[s]
+                yx = xx + ux[j] - uxi
+                yy = xy + uy[j] - uyi
+                L = s_len[s]
+                w = s_wv[s]
+                acc += w * L * (math.sqrt(yx * yx + yy * yy) - L)
+                kxx += w * xx * xx
+                kxy += w * xx * xy
+                kyy += w * xy * xy
+                nxx += w * yx * xx
+                nxy += w * yx * xy
+                nyx += w * yy * xx
+                nyy += w * yy * xy
+        theta[i] = two_f * inv_m[i] * acc
+        tr = kxx + kyy
+        det = kxx * kyy - kxy * kxy
+        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
+        lmax = 0.5 * tr + disc
+        lmin = 0.5 * tr - disc
+        if lmax <= 0.0 or lmin < rcond_min * lmax:
+            valid[i] = 0
+            sxx[i] = 0.0
+            syy[i] = 0.0
+            sxy[i] = 0.0
+            continue
+        valid[i] = 1
+        inv = 1.0 / det
+        # F = N K^-1 with K^-1 = [[kyy, -kxy], [-kxy, kxx]] / det
+        fxx = (nxx * kyy - nxy * kxy) * inv
+        fxy = (-nxx * kxy + nxy * kxx) * inv
+        fyx = (nyx * kyy - nyy * kxy) * inv
+        fyy = (-nyx * kxy + nyy * kxx) * inv
+        exx = fxx - 1.0
+        eyy = fyy - 1.0
+        exy = 0.5 * (fxy + fyx)
+        sxx[i] = C11 * exx + C12 * eyy
+        syy[i] = C12 * exx + C11 * eyy
+        sxy[i] = 2.0 * G * exy
+
+
+@nb.njit(**_opts)
+def deformation_gradient(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_wv, ux, uy, F, rcond_min, valid):
+    """F_i = (sum omega Y (x) xi beta V) K_i^-1 over intact bonds (paper eq. 10), as (n, 4): Fxx, Fxy, Fyx, Fyy."""
+    for i in nb.prange(F.shape[0]):
+        kxx = 0.0
+        kxy = 0.0
+        kyy = 0.0
+        nxx = 0.0
+        nxy = 0.0
+        nyx = 0.0
+        nyy = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                xx = s_xi_x[s]
+                xy = s_xi_y[s]
+                yx = xx + ux[j] - ux[i]
+                yy = xy + uy[j] - uy[i]
+                w = s_wv[s]
+                kxx += w * xx * xx
+                kxy += w * xx * xy
+                kyy += w * xy * xy
+                nxx += w * yx * xx
+                nxy += w * yx * xy
+                nyx += w * yy * xx
+                nyy += w * yy * xy
+        tr = kxx + kyy
+        det = kxx * kyy - kxy * kxy
+        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
+        lmax = 0.5 * tr + disc
+        if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
+            valid[i] = 0
+            F[i, 0] = F[i, 1] = F[i, 2] = F[i, 3] = np.nan
+            continue
+        valid[i] = 1
+        inv = 1.0 / det
+        F[i, 0] = (nxx * kyy - nxy * kxy) * inv
+        F[i, 1] = (-nxx * kxy + nxy * kxx) * inv
+        F[i, 2] = (nyx * kyy - nyy * kxy) * inv
+        F[i, 3] = (-nyx * kxy + nyy * kxx) * inv
+
+
+@nb.njit(**_opts)
+def force_state_coefficients(theta, inv_m, A, B, p, q):
+    """Split t_ij/omega = p_i |xi| + q_i e with p_i = (A - B/3) theta_i / m_i, q_i = B / m_i (REFERENCE §2)."""
+    c = A - B / 3.0
+    for i in nb.prange(len(theta)):
+        p[i] = c * theta[i] * inv_m[i]
+        q[i] = B * inv_m[i]
+
+
+@nb.njit(**_opts)
+def force(row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy,
+          want_stretch, stretch):
+    """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2), optionally the bond stretch e/|xi|."""
+    for i in nb.prange(len(fx)):
+        uxi, uyi = ux[i], uy[i]
+        pi, qi = p[i], q[i]
+        ax = 0.0
+        ay = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                yx = s_xi_x[s] + ux[j] - uxi
+                yy = s_xi_y[s] + uy[j] - uyi
+                L = s_len[s]
+                l = math.sqrt(yx * yx + yy * yy)
+                e = l - L
+                T = s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e)
+                if use_scf:
+                    T *= scf[k]
+                T /= l
+                ax += T * yx
+                ay += T * yy
+                if want_stretch:
+                    stretch[k] = e / L
+            elif want_stretch:
+                stretch[k] = 0.0
+        fx[i] = ax
+        fy[i] = ay
+
+
+@nb.njit(**_opts)
+def accumulate_bond_work(row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_omega, ux, uy, p, q,
+                         e_old, t_old, work):
+    """w_ij += (T_old + T)/2 (e - e_old), T = t_ij + t_ji: the work of the pair force per V_i V_j (Foster et al. 2011)."""
+    for i in nb.prange(len(p)):
+        uxi, uyi = ux[i], uy[i]
+        pi, qi = p[i], q[i]
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                yx = s_xi_x[s] + ux[j] - uxi
+                yy = s_xi_y[s] + uy[j] - uyi
+                L = s_len[s]
+                e = math.sqrt(yx * yx + yy * yy) - L
+                T = s_omega[s] * ((pi + p[j]) * L + (qi + q[j]) * e)
+                if use_scf:
+                    T *= scf[k]
+                work[k] += 0.5 * (T + t_old[k]) * (e - e_old[k])
+                e_old[k] = e
+                t_old[k] = T
+
+
+@nb.njit(**_opts)
+def strain_energy_density(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, theta, a_vol, B, W):
+    """LPS energy density W_i = (a/2) theta_i^2 + (B/(2 m_i)) sum omega beta V (e - theta_i |xi|/3)^2,
+    a = [A + (B/3)(1 - 2f/3)]/(2f), whose derivative in e is the force state of REFERENCE §2."""
+    for i in nb.prange(len(W)):
+        th = theta[i]
+        acc = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            if alive[k]:
+                s = sid[k]
+                j = col[k]
+                yx = s_xi_x[s] + ux[j] - ux[i]
+                yy = s_xi_y[s] + uy[j] - uy[i]
+                L = s_len[s]
+                ed = math.sqrt(yx * yx + yy * yy) - L - th * L / 3.0
+                acc += s_wv[s] * ed * ed
+        W[i] = 0.5 * a_vol * th * th + 0.5 * B * inv_m[i] * acc
+
+
+@nb.njit(**_opts)
+def damage(row_ptr, sid, alive, s_beta, phi):
+    """phi_i = 1 - sum(intact beta V) / sum(beta V) over the whole family (paper eq. 7)."""
+    for i in nb.prange(len(phi)):
+        tot = 0.0
+        ok = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            b = s_beta[sid[k]]
+            tot += b
+            if alive[k]:
+                ok += b
+        phi[i] = 1.0 - ok / tot if tot > 0.0 else 0.0
+
+
+@nb.njit(cache=True)
+def break_bonds(row_ptr, col, alive, bonds):
+    """Set alive = 0 on ``bonds`` and on their reverse bonds (rows are sorted, so binary search). Returns
+    the number of pairs newly broken."""
+    newly = 0
+    n = len(row_ptr) - 1
+    for t in range(len(bonds)):
+        k = bonds[t]
+        if not alive[k]:
+            continue
+        # source node of k
+        lo, hi = 0, n
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if row_ptr[mid] <= k:
+                lo = mid
+            else:
+                hi = mid
+        i = lo
+        j = col[k]
+        a, b = row_ptr[j], row_ptr[j + 1]
+        while b - a > 0:
+            mid = (a + b) // 2
+            if col[mid] < i:
+                a = mid + 1
+            else:
+                b = mid
+        alive[k] = 0
+        if a < row_ptr[j + 1] and col[a] == i:
+            alive[a] = 0
+        newly += 1
+    return newly
+
+
+@nb.njit(**_opts)
+def verlet_drift(ux, uy, vx, vy, axx, ayy, dt):
+    """First half of velocity-Verlet (paper eq. 9): v += dt/2 a; u += dt v."""
+    h = 0.5 * dt
+    for i in nb.prange(len(ux)):
+        vx[i] += h * axx[i]
+        vy[i] += h * ayy[i]
+        ux[i] += dt * vx[i]
+        uy[i] += dt * vy[i]
+
+
+@nb.njit(**_opts)
+def verlet_kick(vx, vy, axx, ayy, fx, fy, bx, by, inv_rho, damping, dt):
+    """a = (L + b)/rho - c v (c: mass-proportional damping, explicit in the half-step v); v += dt/2 a."""
+    h = 0.5 * dt
+    for i in nb.prange(len(vx)):
+        axx[i] = (fx[i] + bx[i]) * inv_rho - damping * vx[i]
+        ayy[i] = (fy[i] + by[i]) * inv_rho - damping * vy[i]
+        vx[i] += h * axx[i]
+        vy[i] += h * ayy[i]
+
+
+@nb.njit(**_opts)
+def stable_dt_per_node(row_ptr, sid, alive, s_len, s_vol, c_micro, rho, out):
+    """Silling & Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi|) (REFERENCE §6)."""
+    for i in nb.prange(len(out)):
+        acc = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            s = sid[k]
+            acc += s_vol[s] * c_micro / s_len[s]
+        out[i] = math.sqrt(2.0 * rho / acc) if acc > 0.0 else np.inf

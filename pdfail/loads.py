@@ -1,0 +1,92 @@
+"""Boundary conditions and loads on node sets: prescribed velocity/displacement per component with a
+time function, supports, body forces and edge tractions, initial velocity."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TimeFunction:
+    """f(t): ``constant`` (1), ``ramp`` (t/t_ramp up to 1), or ``table`` (piecewise-linear (t, f) points, held at the ends)."""
+
+    kind: str = "constant"
+    t_ramp: float = 0.0
+    points: tuple[tuple[float, float], ...] = ()
+
+    def __call__(self, t: float) -> float:
+        if self.kind == "constant":
+            return 1.0
+        if self.kind == "ramp":
+            return 1.0 if self.t_ramp <= 0 else min(t / self.t_ramp, 1.0)
+        ts, fs = zip(*self.points)
+        return float(np.interp(t, ts, fs))
+
+
+@dataclass
+class Constraint:
+    """u_c(t) = value * f(t) (``displacement``) or v_c(t) = value * f(t) (``velocity``) on one component."""
+
+    nodes: np.ndarray
+    component: int
+    kind: str
+    value: float
+    fn: TimeFunction = field(default_factory=TimeFunction)
+
+
+@dataclass
+class NodalLoad:
+    """Body-force density b = value * f(t) (N/m^3) on one component of a node set."""
+
+    nodes: np.ndarray
+    component: int
+    value: float
+    fn: TimeFunction = field(default_factory=TimeFunction)
+
+
+def traction_to_body_force(traction: float, dx: float, layers: int = 1) -> float:
+    """An edge traction t (Pa) carried by ``layers`` rows of nodes of spacing dx: b = t / (layers dx).
+
+    Force per node = t * dx * h / layers = b * V with V = dx^2 h.
+    """
+    return traction / (layers * dx)
+
+
+class Loading:
+    """All constraints and loads of a run; applies them around each velocity-Verlet step."""
+
+    def __init__(self, n: int, constraints: list[Constraint], loads: list[NodalLoad]):
+        self.constraints = constraints
+        self.loads = loads
+        self.bx = np.zeros(n)
+        self.by = np.zeros(n)
+        self._static = all(ld.fn.kind == "constant" for ld in loads)
+        self.update_loads(0.0)
+
+    def update_loads(self, t: float) -> None:
+        if self._static and getattr(self, "_done", False):
+            return
+        self.bx[:] = 0.0
+        self.by[:] = 0.0
+        for ld in self.loads:
+            (self.bx, self.by)[ld.component][ld.nodes] += ld.value * ld.fn(t)
+        self._done = True
+
+    def before_drift(self, t: float, dt: float, u, v, a) -> None:
+        """Set v so that the drift u += dt v lands exactly on the prescribed motion at t + dt."""
+        for c in self.constraints:
+            uc, vc, ac = u[c.component], v[c.component], a[c.component]
+            ac[c.nodes] = 0.0
+            if c.kind == "velocity":
+                vc[c.nodes] = c.value * c.fn(t + 0.5 * dt)
+            else:
+                vc[c.nodes] = (c.value * c.fn(t + dt) - uc[c.nodes]) / dt
+
+    def after_kick(self, t_new: float, dt: float, v, a) -> None:
+        for c in self.constraints:
+            a[c.component][c.nodes] = 0.0
+            if c.kind == "velocity":
+                v[c.component][c.nodes] = c.value * c.fn(t_new)
+            else:
+                v[c.component][c.nodes] = c.value * (c.fn(t_new) - c.fn(t_new - dt)) / dt

@@ -1,0 +1,121 @@
+"""Pure functions of the elastic constants: moduli, wave speeds, stable time step, critical stretch.
+
+Equation references are to ``REFERENCE.md`` (sections 1, 2, 5, 6) of the project brief.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from scipy.optimize import brentq
+
+PLANES = ("stress", "strain")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Isotropic linear elastic material in 2D (SI units)."""
+
+    E: float
+    nu: float
+    rho: float
+    plane: str = "stress"
+    G0: float | None = None  # mode-I fracture energy, J/m^2
+
+    @property
+    def mu(self) -> float:
+        return shear_modulus(self.E, self.nu)
+
+    @property
+    def kappa(self) -> float:
+        return bulk_modulus_3d(self.E, self.nu)
+
+    @property
+    def K2(self) -> float:
+        return bulk_modulus_2d(self.E, self.nu, self.plane)
+
+
+def shear_modulus(E: float, nu: float) -> float:
+    """mu = E / (2 (1 + nu))."""
+    return E / (2.0 * (1.0 + nu))
+
+
+def bulk_modulus_3d(E: float, nu: float) -> float:
+    """kappa = E / (3 (1 - 2 nu)), the 3D bulk modulus (REFERENCE §1)."""
+    return E / (3.0 * (1.0 - 2.0 * nu))
+
+
+def bulk_modulus_2d(E: float, nu: float, plane: str = "stress") -> float:
+    """K2, the 2D bulk modulus of the paper's eq. (13): E/(2(1-nu)) in plane stress,
+    E/(2(1+nu)(1-2nu)) = lambda + mu in plane strain (REFERENCE §1)."""
+    if plane == "stress":
+        return E / (2.0 * (1.0 - nu))
+    if plane == "strain":
+        return E / (2.0 * (1.0 + nu) * (1.0 - 2.0 * nu))
+    raise ValueError(f"plane must be 'stress' or 'strain', not {plane!r}")
+
+
+def dilatation_factor(nu: float, plane: str = "stress") -> float:
+    """f in theta = (2 f / m) sum(omega |xi| e V): (1-2nu)/(1-nu) plane stress, 1 plane strain (REFERENCE §2)."""
+    return (1.0 - 2.0 * nu) / (1.0 - nu) if plane == "stress" else 1.0
+
+
+def lps_constants(E: float, nu: float, plane: str = "stress") -> tuple[float, float, float]:
+    """(A, B, two_f) such that t_ij = (omega/m_i) [A theta |xi| + B (e - theta |xi|/3)] (REFERENCE §2).
+
+    Plane stress A = kappa; plane strain A = 2 (kappa - mu/3); B = 8 mu in both.
+    """
+    kappa, mu = bulk_modulus_3d(E, nu), shear_modulus(E, nu)
+    A = kappa if plane == "stress" else 2.0 * (kappa - mu / 3.0)
+    return A, 8.0 * mu, 2.0 * dilatation_factor(nu, plane)
+
+
+def dilatational_wave_speed(E: float, nu: float, rho: float, plane: str = "stress") -> float:
+    """c_d = sqrt((K2 + mu)/rho): sqrt(E/(rho(1-nu^2))) in plane stress (REFERENCE §6)."""
+    return math.sqrt((bulk_modulus_2d(E, nu, plane) + shear_modulus(E, nu)) / rho)
+
+
+def shear_wave_speed(E: float, nu: float, rho: float) -> float:
+    """c_s = sqrt(mu/rho)."""
+    return math.sqrt(shear_modulus(E, nu) / rho)
+
+
+def rayleigh_wave_speed(E: float, nu: float, rho: float, plane: str = "stress") -> float:
+    """c_R from (2 - x^2)^2 = 4 sqrt(1 - x^2) sqrt(1 - x^2 c_s^2/c_d^2), x = c_R/c_s (REFERENCE §6)."""
+    cd = dilatational_wave_speed(E, nu, rho, plane)
+    cs = shear_wave_speed(E, nu, rho)
+    r = (cs / cd) ** 2
+
+    def rayleigh(x: float) -> float:
+        return (2.0 - x * x) ** 2 - 4.0 * math.sqrt(1.0 - x * x) * math.sqrt(1.0 - x * x * r)
+
+    return cs * brentq(rayleigh, 0.5, 0.9999999)
+
+
+def bond_micromodulus(E: float, thickness: float, horizon: float, plane: str = "stress") -> float:
+    """Bond-based 2D micromodulus, omega = 1: 9E/(pi h delta^3) plane stress, 48E/(5 pi h delta^3) plane strain (REFERENCE §5)."""
+    if plane == "stress":
+        return 9.0 * E / (math.pi * thickness * horizon**3)
+    return 48.0 * E / (5.0 * math.pi * thickness * horizon**3)
+
+
+def critical_stretch_bond_based(E: float, G0: float, horizon: float, plane: str = "stress") -> float:
+    """s0 = sqrt(4 pi G0 / (9 E delta)) plane stress, sqrt(5 pi G0 / (12 E delta)) plane strain (REFERENCE §5)."""
+    if plane == "stress":
+        return math.sqrt(4.0 * math.pi * G0 / (9.0 * E * horizon))
+    return math.sqrt(5.0 * math.pi * G0 / (12.0 * E * horizon))
+
+
+def critical_stretch_lps(E: float, nu: float, G0: float, horizon: float, plane: str = "stress") -> float:
+    """State-based 2D critical stretch (Madenci & Oterkus 2014, eq. 6.102 form):
+
+    s0 = sqrt(G0 / [(6 mu/pi + 16 (K2 - 2 mu) / (9 pi^2)) delta]) with K2 the 2D bulk modulus.
+    """
+    mu = shear_modulus(E, nu)
+    K2 = bulk_modulus_2d(E, nu, plane)
+    return math.sqrt(G0 / ((6.0 * mu / math.pi + 16.0 * (K2 - 2.0 * mu) / (9.0 * math.pi**2)) * horizon))
+
+
+def critical_bond_work(G0: float, thickness: float, horizon: float) -> float:
+    """w_c = 3 G0 / (2 h delta^3): breaking every bond across a unit crack area dissipates G0 (REFERENCE §5)."""
+    return 3.0 * G0 / (2.0 * thickness * horizon**3)

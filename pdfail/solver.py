@@ -1,0 +1,195 @@
+"""The explicit time loop (velocity-Verlet, paper eq. 9) and the invariants it owns:
+
+- bond breaking is irreversible and symmetric (both directions of a pair break together);
+- damage is derived from the bond flags, never stored as state;
+- a criterion only *proposes* bonds to break; the solver applies the proposal after the step;
+- only the fields a criterion (or the output) needs are computed.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from typing import Callable
+
+import numpy as np
+
+from . import kernels
+from .criteria import CriterionContext, FailureCriterion, Fields
+from .errors import PdfailError, UnstableError
+from .loads import Loading
+from .model import RCOND_MIN, Model
+
+
+class Simulation:
+    """One run of a model with a loading and (optionally) a failure criterion."""
+
+    def __init__(self, model: Model, loading: Loading | None = None, criterion: FailureCriterion | None = None, *,
+                 dt: float, damping: float = 0.0, extra_fields: frozenset[str] = frozenset()):
+        d = model.disc
+        n, nb = d.n_nodes, d.n_bonds
+        self.model = model
+        self.loading = loading or Loading(n, [], [])
+        self.criterion = criterion
+        self.dt = float(dt)
+        self.damping = float(damping)
+        self.needs = frozenset(criterion.needs if criterion else ()) | frozenset(extra_fields)
+        self.u = np.zeros((2, n))
+        self.v = np.zeros((2, n))
+        self.a = np.zeros((2, n))
+        self.f = np.zeros((2, n))
+        self.theta = np.zeros(n)
+        self.p = np.zeros(n)
+        self.q = np.zeros(n)
+        self.alive = d.alive0.copy()
+        self.stretch = np.zeros(nb, np.float32) if "stretch" in self.needs else np.zeros(1, np.float32)
+        if "stress" in self.needs:
+            self.stress = np.zeros((3, n))
+            self.stress_valid = np.ones(n, np.uint8)
+        else:
+            self.stress = self.stress_valid = None
+        if "bond_work" in self.needs:
+            self.work = np.zeros(nb)
+            self._e_old = np.zeros(nb, np.float32)
+            self._t_old = np.zeros(nb, np.float32)
+        else:
+            self.work = None
+        self.time = 0.0
+        self.step_count = 0
+        self.broken_pairs = 0
+        self._size = float(np.ptp(d.x, axis=0).max() + d.dx)
+        self._ready = False
+        if criterion is not None:
+            mat = model.material
+            criterion.bind(CriterionContext(mat, d.horizon, d.dx, d.thickness, d.influence, n, nb))
+
+    # ------------------------------------------------------------------ state set-up
+    def set_displacement(self, ux: np.ndarray, uy: np.ndarray) -> None:
+        self.u[0][:] = ux
+        self.u[1][:] = uy
+        self._ready = False
+
+    def set_velocity(self, vx: np.ndarray, vy: np.ndarray) -> None:
+        self.v[0][:] = vx
+        self.v[1][:] = vy
+
+    # ------------------------------------------------------------------ physics
+    def compute_forces(self) -> None:
+        """Dilatation (fused with F-bar and stress when needed), then pair forces (and stretch), then bond work."""
+        m, d = self.model, self.model.disc
+        st = d.stencil
+        ux, uy = self.u
+        if self.stress is not None:
+            kernels.dilatation_and_stress(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
+                                          ux, uy, m.inv_m, m.two_f, m.C11, m.C12, m.material.mu, RCOND_MIN,
+                                          self.theta, self.stress[0], self.stress[1], self.stress[2],
+                                          self.stress_valid)
+        else:
+            kernels.dilatation(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy,
+                               m.inv_m, m.two_f, self.theta)
+        kernels.force_state_coefficients(self.theta, m.inv_m, m.A, m.B, self.p, self.q)
+        kernels.force(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length, m.s_wv,
+                      ux, uy, self.p, self.q, self.f[0], self.f[1], "stretch" in self.needs, self.stretch)
+        if self.work is not None:
+            kernels.accumulate_bond_work(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y,
+                                         st.length, m.s_omega, ux, uy, self.p, self.q, self._e_old, self._t_old,
+                                         self.work)
+
+    def _accelerate(self) -> None:
+        inv_rho = 1.0 / self.model.material.rho
+        self.a[0][:] = (self.f[0] + self.loading.bx) * inv_rho - self.damping * self.v[0]
+        self.a[1][:] = (self.f[1] + self.loading.by) * inv_rho - self.damping * self.v[1]
+
+    def _prepare(self) -> None:
+        self.loading.update_loads(self.time)
+        self.compute_forces()
+        self._accelerate()
+        self._ready = True
+
+    def fields(self) -> Fields:
+        d = self.model.disc
+        return Fields(self.step_count, self.time, d.row_ptr, d.col, d.sid, d.stencil, self.alive,
+                      self.stretch if "stretch" in self.needs else None, self.stress, self.stress_valid, self.work)
+
+    def step(self) -> None:
+        """One velocity-Verlet step (paper eq. 9), then the criterion's proposal is applied."""
+        if not self._ready:
+            self._prepare()
+        dt, t = self.dt, self.time
+        ux, uy = self.u
+        vx, vy = self.v
+        ax, ay = self.a
+        self.loading.before_drift(t, dt, self.u, self.v, self.a)
+        kernels.verlet_drift(ux, uy, vx, vy, ax, ay, dt)
+        self.loading.update_loads(t + dt)
+        self.compute_forces()
+        kernels.verlet_kick(vx, vy, ax, ay, self.f[0], self.f[1], self.loading.bx, self.loading.by,
+                            1.0 / self.model.material.rho, self.damping, dt)
+        self.time = t + dt
+        self.step_count += 1
+        self.loading.after_kick(self.time, dt, self.v, self.a)
+        if self.criterion is not None:
+            self._apply(self.criterion.propose(self.fields()))
+
+    def _apply(self, mask: np.ndarray | None) -> None:
+        if mask is None:
+            return
+        if mask.dtype != np.bool_ or mask.shape != self.alive.shape:
+            raise PdfailError(f"criterion {self.criterion.name!r} returned a mask of dtype {mask.dtype} and shape "
+                              f"{mask.shape}; expected bool of shape {self.alive.shape}")
+        ks = np.flatnonzero(mask)
+        if len(ks):
+            self.broken_pairs += kernels.break_bonds(self.model.disc.row_ptr, self.model.disc.col, self.alive, ks)
+
+    def check_stable(self) -> None:
+        u = self.u
+        if not np.isfinite(u).all():
+            raise UnstableError(f"the run went unstable at step {self.step_count} (t = {self.time:.4g} s): "
+                                "non-finite displacement; reduce dt")
+        umax = float(np.abs(u).max())
+        if umax > self._size:
+            raise UnstableError(f"the run went unstable at step {self.step_count} (t = {self.time:.4g} s): "
+                                f"displacement {umax:.3g} m exceeds the body size {self._size:.3g} m; reduce dt")
+
+    def run(self, n_steps: int, *, every: int = 0, on_output: Callable[["Simulation"], None] | None = None,
+            progress: Callable[[int], None] | None = None, check_every: int = 20) -> float:
+        """Advance ``n_steps``; call ``on_output`` every ``every`` steps. Returns the wall time (s)."""
+        t0 = _time.perf_counter()
+        for s in range(1, n_steps + 1):
+            self.step()
+            if s % check_every == 0 or s == n_steps:
+                self.check_stable()
+            if every and on_output is not None and (s % every == 0 or s == n_steps):
+                on_output(self)
+            if progress is not None:
+                progress(1)
+        return _time.perf_counter() - t0
+
+    # ------------------------------------------------------------------ derived quantities
+    def damage(self) -> np.ndarray:
+        d = self.model.disc
+        phi = np.empty(d.n_nodes)
+        kernels.damage(d.row_ptr, d.sid, self.alive, self.model.s_beta, phi)
+        return phi
+
+    def kinetic_energy(self) -> float:
+        d = self.model.disc
+        return 0.5 * self.model.material.rho * d.volume * float((self.v**2).sum())
+
+    def strain_energy(self) -> float:
+        from .model import strain_energy_density
+
+        W = strain_energy_density(self.model, self.u[0], self.u[1], self.alive)
+        return float(W.sum() * self.model.disc.volume)
+
+    def deformation_gradient(self) -> tuple[np.ndarray, np.ndarray]:
+        """(F (n, 4) as Fxx, Fxy, Fyx, Fyy; valid (n,) uint8) over intact bonds (paper eq. 10)."""
+        d, m = self.model.disc, self.model
+        F = np.empty((d.n_nodes, 4))
+        valid = np.empty(d.n_nodes, np.uint8)
+        kernels.deformation_gradient(d.row_ptr, d.col, d.sid, self.alive, d.stencil.xi_x, d.stencil.xi_y, m.s_wv,
+                                     self.u[0], self.u[1], F, RCOND_MIN, valid)
+        return F, valid
+
+
+def steps_for(end_time: float, dt: float) -> int:
+    return max(1, int(math.ceil(end_time / dt - 1e-9)))
