@@ -105,7 +105,7 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
     except PdfailError as exc:
         raise err("discretization" if "dx" in str(exc) or "horizon" in str(exc) else "body", str(exc)) from None
     mc = cfg.material
-    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0)
+    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0, mc.sigma_t, mc.sigma_c)
     model = build_model(disc, material, surface_correction=dc.surface_correction)
 
     sets: dict[str, np.ndarray] = {}

@@ -26,6 +26,8 @@ class MaterialCfg(Strict):
     rho: PositiveFloat = Field(description="mass density, kg/m^3")
     plane: Literal["stress", "strain"] = "stress"
     G0: PositiveFloat | None = Field(None, description="mode-I fracture energy, J/m^2")
+    sigma_t: PositiveFloat | None = Field(None, description="tensile strength, Pa (default for stress criteria)")
+    sigma_c: PositiveFloat | None = Field(None, description="compressive strength, Pa (magnitude)")
 
 
 # ---------------------------------------------------------------- shapes

@@ -21,6 +21,8 @@ class Material:
     rho: float
     plane: str = "stress"
     G0: float | None = None  # mode-I fracture energy, J/m^2
+    sigma_t: float | None = None  # tensile strength, Pa
+    sigma_c: float | None = None  # compressive strength (magnitude), Pa
 
     @property
     def mu(self) -> float:
