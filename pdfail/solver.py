@@ -130,6 +130,14 @@ class Simulation:
         if self.criterion is not None:
             self._apply(self.criterion.propose(self.fields()))
 
+    def apply_criterion(self) -> int:
+        """Evaluate the criterion at the current state (forces recomputed) and apply it; returns pairs broken."""
+        before = self.broken_pairs
+        self.compute_forces()
+        if self.criterion is not None:
+            self._apply(self.criterion.propose(self.fields()))
+        return self.broken_pairs - before
+
     def _apply(self, mask: np.ndarray | None) -> None:
         if mask is None:
             return

@@ -1,0 +1,33 @@
+"""Small builders shared by the tests (no case file needed)."""
+from __future__ import annotations
+
+import numpy as np
+
+from pdfail.discretization import discretize
+from pdfail.geometry import Rectangle
+from pdfail.materials import Material
+from pdfail.model import build_model
+from pdfail.solver import Simulation
+
+PMMA = Material(2.94e9, 0.3, 1190.0, "stress", 300.0, 5e6)
+
+
+def plate(nx=30, ny=20, dx=1e-3, m=3.0, material=PMMA, shape=None, cracks=None, **kw):
+    shape = shape or Rectangle(0.0, 0.0, nx * dx, ny * dx)
+    disc = discretize(shape, dx, m * dx, 5e-3, cracks=cracks, **kw)
+    return build_model(disc, material)
+
+
+def simulation(model, criterion=None, dt_factor=0.5, **kw):
+    return Simulation(model, criterion=criterion, dt=dt_factor * model.stable_dt(), **kw)
+
+
+def affine(model, H):
+    x, y = model.disc.x[:, 0], model.disc.x[:, 1]
+    return H[0][0] * x + H[0][1] * y, H[1][0] * x + H[1][1] * y
+
+
+def interior(model, margin):
+    x, y = model.disc.x[:, 0], model.disc.x[:, 1]
+    (x0, y0), (x1, y1) = model.disc.x.min(0), model.disc.x.max(0)
+    return (x > x0 + margin) & (x < x1 - margin) & (y > y0 + margin) & (y < y1 - margin)

@@ -1,0 +1,44 @@
+"""Pure material functions against REFERENCE §5-6 numbers."""
+import math
+
+import pytest
+
+from pdfail import materials as M
+from pdfail.discretization import discretize
+from pdfail.geometry import Rectangle
+from pdfail.model import build_model
+
+
+@pytest.mark.parametrize("E,nu,rho,cd,cs,cr", [(2.94e9, 0.3, 1190, 1648, 975, 893), (29e9, 0.2, 2400, 3548, 2244, 2031)])
+def test_wave_speeds(E, nu, rho, cd, cs, cr):
+    assert M.dilatational_wave_speed(E, nu, rho) == pytest.approx(cd, abs=1.0)
+    assert M.shear_wave_speed(E, nu, rho) == pytest.approx(cs, abs=1.0)
+    assert M.rayleigh_wave_speed(E, nu, rho) == pytest.approx(cr, abs=1.5)
+
+
+def test_two_bulk_moduli_are_kept_apart():
+    E, nu = 2.94e9, 0.3
+    assert M.bulk_modulus_2d(E, nu) + M.shear_modulus(E, nu) == pytest.approx(E / (1 - nu**2))
+    assert M.bulk_modulus_2d(E, nu) - M.shear_modulus(E, nu) == pytest.approx(nu * E / (1 - nu**2))
+    assert M.bulk_modulus_3d(E, nu) == pytest.approx(E / (3 * (1 - 2 * nu)))
+
+
+def test_state_based_critical_stretch_reduces_to_bond_based_at_nu_one_third():
+    """In plane stress LPS with nu = 1/3 is the bond-based model; Madenci's formula must then give
+    s0 = sqrt(4 pi G0/(9 E delta)). This holds only if K there is the 2D bulk modulus (REFERENCE §5)."""
+    E, G0, delta = 72e9, 3.8, 1e-3
+    assert M.critical_stretch_lps(E, 1 / 3, G0, delta) == pytest.approx(M.critical_stretch_bond_based(E, G0, delta), rel=1e-12)
+    mu, kappa = M.shear_modulus(E, 1 / 3), M.bulk_modulus_3d(E, 1 / 3)
+    with_3d_kappa = math.sqrt(G0 / ((6 * mu / math.pi + 16 * (kappa - 2 * mu) / (9 * math.pi**2)) * delta))
+    assert abs(with_3d_kappa / M.critical_stretch_bond_based(E, G0, delta) - 1) > 0.02  # 3 % off
+
+
+@pytest.mark.parametrize("E,rho,dx,expected", [(2.94e9, 1190, 0.6e-3, 674e-9), (29e9, 2400, 0.67e-3, 340e-9)])
+def test_stable_dt_matches_reference_estimates(E, rho, dx, expected):
+    d = discretize(Rectangle(0, 0, 30 * dx, 30 * dx), dx, 5 * dx, 0.01)
+    model = build_model(d, M.Material(E, 0.3, rho))
+    assert model.stable_dt() == pytest.approx(expected, rel=0.03)
+
+
+def test_critical_bond_work_constant():
+    assert M.critical_bond_work(3.0, 0.01, 0.002) == pytest.approx(3 * 3.0 / (2 * 0.01 * 0.002**3))
