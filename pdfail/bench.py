@@ -137,7 +137,7 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     peak = _peak_bytes()
     bonds = sim.model.n_bonds
     return {
-        "nodes": sim.model.n_nodes, "bonds": bonds, "m": m, "steps": steps, "seconds": round(seconds, 4),
+        "nodes": sim.model.n_nodes, "bonds": bonds, "m": m, "steps": steps, "seconds": seconds,
         "threads": int(numba.get_num_threads()), "criterion": criterion or "none",
         "bond_updates_per_s": bonds * steps / seconds,
         "bytes_per_bond": round((peak - baseline) / bonds, 2),

@@ -103,7 +103,7 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
         disc = discretize(shape, dc.spacing, dc.horizon, cfg.thickness, influence=dc.influence,
                           volume_correction=dc.volume_correction, cracks=cracks)
     except PdfailError as exc:
-        raise err("discretization" if "dx" in str(exc) or "horizon" in str(exc) else "body", str(exc)) from None
+        raise err("body" if "no node" in str(exc) else "discretization", str(exc)) from None
     mc = cfg.material
     material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0, mc.sigma_t, mc.sigma_c)
     model = build_model(disc, material, surface_correction=dc.surface_correction)
