@@ -1,0 +1,73 @@
+"""Critical bond energy criterion (Foster, Silling & Chen 2011; REFERENCE §5).
+
+The solver accumulates, per bond, the work of the LPS pair force over the history,
+w_ij = int (t_ij + t_ji) de per V_i V_j (trapezoid rule, J/m^6). A bond breaks when w_ij >= w_c.
+
+w_c is given, or derived from G0 (params or material) with w_c = 3 G0 / (2 h delta^3): breaking every
+bond that crosses a crack of length L dissipates sum w_c V_i V_j beta = w_c h^2 (2/3) delta^3 L = G0 L h
+(the crossing pairs of a straight line measure int_0^delta A_seg(z) dz = 2 delta^3 / 3 per unit length,
+A_seg the circular segment beyond the line). tests/physics/test_criteria_energy.py checks this constant
+by splitting a strip quasi-statically and summing the broken pairs' work.
+With ``tension_only`` (default) a bond in compression (stretch <= 0) does not break.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from pydantic import BaseModel, ConfigDict, PositiveFloat
+
+from pdfail import FailureCriterion, PdfailError, hookimpl
+from pdfail.materials import critical_bond_work
+
+
+class EnergyParams(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    w_c: PositiveFloat | None = None
+    G0: PositiveFloat | None = None
+    tension_only: bool = True
+
+
+@nb.njit(parallel=True, cache=True)
+def _exceeds(work, stretch, alive, w_c, tension_only, mask):
+    """mask[k] = alive and w >= w_c (and stretch > 0 when tension_only); returns the count."""
+    count = 0
+    for k in nb.prange(len(work)):
+        hit = alive[k] != 0 and work[k] >= w_c and (not tension_only or stretch[k] > 0.0)
+        mask[k] = hit
+        if hit:
+            count += 1
+    return count
+
+
+class CriticalEnergy(FailureCriterion):
+    """Break a bond when its accumulated work reaches w_c (given, or 3 G0 / (2 h delta^3))."""
+
+    name = "energy"
+    summary = "bond breaks when its accumulated work reaches w_c (given or 3 G0/(2 h delta^3))"
+    Params = EnergyParams
+    needs = frozenset({"bond_work", "stretch"})
+
+    def bind(self, context):
+        super().bind(context)
+        p = self.params
+        if p.w_c is not None:
+            self.w_c = float(p.w_c)
+        else:
+            G0 = p.G0 if p.G0 is not None else context.material.G0
+            if G0 is None:
+                raise PdfailError("criterion 'energy': parameter w_c is required "
+                                  "(give params.w_c, params.G0 or material.G0)")
+            self.w_c = critical_bond_work(G0, context.thickness, context.horizon)
+        self._mask = np.zeros(context.n_bonds, bool)
+
+    def propose(self, fields):
+        n = _exceeds(fields.bond_work, fields.stretch, fields.alive, self.w_c, self.params.tension_only, self._mask)
+        return self._mask if n else None
+
+    def describe(self):
+        return {**self.params.model_dump(), "w_c_resolved": getattr(self, "w_c", None)}
+
+
+@hookimpl
+def pdfail_register_criteria(register):
+    register(CriticalEnergy)
