@@ -88,6 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
         pass
     else:
         add_study_commands(sub)
+    from .path_cli import add_path_commands
+
+    add_path_commands(sub)
     return p
 
 

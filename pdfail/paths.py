@@ -1,0 +1,207 @@
+"""Crack paths from a nodal damage field: threshold, thin to a centre line, split into branches.
+
+Nodes with damage phi >= threshold (pre-crack damage excluded) are rasterised on the node grid, thinned
+with scikit-image's ``skeletonize`` (Zhang & Suen 1984 in 2D), and the skeleton is read as an
+8-connected graph. Every skeleton pixel is given to its geodesically nearest crack tip (multi-source
+Dijkstra, scipy.sparse.csgraph); per tip, the longest geodesic from the tip is branch 0, every other leaf
+of the shortest-path tree hangs a side branch off the part already drawn (branching cracks). Branches are
+ordered from the tip (or the junction) outward. Units: metres in, millimetres out (path.csv).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import shapely
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from shapely.geometry import LineString, Point
+from skimage.morphology import skeletonize
+
+from .config import CaseCfg
+from .errors import ConfigError
+from .io import write_text
+
+COLUMNS = ["branch", "x_mm", "y_mm"]
+
+
+def check_threshold(threshold: float, *, field: str = "threshold", file: str | None = None) -> float:
+    """The damage threshold must lie strictly inside (0, 1)."""
+    try:
+        t = float(threshold)
+    except (TypeError, ValueError):
+        raise ConfigError(f"must be a number in (0, 1), not {threshold!r}", file=file, field=field) from None
+    if not 0.0 < t < 1.0:
+        raise ConfigError(f"must lie strictly between 0 and 1, not {t:g}", file=file, field=field)
+    return t
+
+
+def body_outline(cfg: CaseCfg) -> shapely.Geometry:
+    from .case import make_shape
+
+    return make_shape(cfg.body).outline()
+
+
+def crack_tips(cfg: CaseCfg, tol: float | None = None) -> list[tuple[float, float]]:
+    """Pre-crack end points strictly inside the body (metres): an edge notch has one tip, a central crack two.
+
+    An end point within ``tol`` (default dx/2) of the boundary, or outside, is a mouth, not a tip.
+    """
+    outline = body_outline(cfg)
+    tol = 0.5 * cfg.discretization.spacing if tol is None else tol
+    boundary = outline.boundary
+    tips = []
+    for c in cfg.precracks:
+        for p in (c.start, c.end):
+            pt = Point(p)
+            if outline.contains(pt) and boundary.distance(pt) > tol:
+                tips.append((float(p[0]), float(p[1])))
+    return tips
+
+
+def precrack_mask(x: np.ndarray, cfg: CaseCfg, radius: float | None = None) -> np.ndarray:
+    """Nodes within ``radius`` (default dx) of a pre-crack segment: a geometric pre-crack exclusion."""
+    r = cfg.discretization.spacing if radius is None else radius
+    out = np.zeros(len(x), bool)
+    for c in cfg.precracks:
+        seg = LineString([c.start, c.end])
+        out |= shapely.dwithin(seg, shapely.points(x), r)
+    return out
+
+
+def _raster(x: np.ndarray, dx: float):
+    origin = x.min(axis=0)
+    ij = np.rint((x - origin) / dx).astype(np.int64)
+    return origin, ij
+
+
+def _skeleton_graph(x, mask, dx, closing: bool):
+    """Skeleton pixels (k,2) in metres and the 8-neighbour graph between them (edge weights in m)."""
+    origin, ij = _raster(x, dx)
+    shape = ij.max(axis=0) + 3
+    img = np.zeros((shape[0], shape[1]), bool)
+    img[ij[mask, 0] + 1, ij[mask, 1] + 1] = True
+    if closing:
+        from scipy.ndimage import binary_closing
+
+        img = binary_closing(img, structure=np.ones((3, 3), bool)) | img
+    sk = skeletonize(img)
+    pi, pj = np.nonzero(sk)
+    pts = origin + (np.column_stack([pi, pj]) - 1) * dx
+    index = -np.ones(sk.shape, np.int64)
+    index[pi, pj] = np.arange(len(pi))
+    rows, cols, w = [], [], []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        qi, qj = pi + di, pj + dj
+        ok = (qi >= 0) & (qj >= 0) & (qi < sk.shape[0]) & (qj < sk.shape[1])
+        nb = np.full(len(pi), -1)
+        nb[ok] = index[qi[ok], qj[ok]]
+        has = nb >= 0
+        rows.append(np.flatnonzero(has))
+        cols.append(nb[has])
+        w.append(np.full(has.sum(), math.hypot(di, dj) * dx))
+    r, c, ww = (np.concatenate(a) if a else np.zeros(0) for a in (rows, cols, w))
+    n = len(pts)
+    g = coo_matrix((np.r_[ww, ww], (np.r_[r, c].astype(int), np.r_[c, r].astype(int))), shape=(n, n)).tocsr()
+    return pts, g
+
+
+def _tree_branches(dist, pred, nodes, start, min_len):
+    """Split the shortest-path tree over ``nodes`` (rooted at ``start``) into branches, longest first."""
+    is_parent = np.zeros(len(dist), bool)
+    p = pred[nodes]
+    is_parent[p[p >= 0]] = True
+    leaves = [k for k in nodes if not is_parent[k] and k != start]
+    leaves.sort(key=lambda k: -dist[k])
+    claimed = {start}
+    out = []
+    for leaf in leaves:
+        walk = [leaf]
+        while walk[-1] not in claimed and pred[walk[-1]] >= 0:
+            walk.append(pred[walk[-1]])
+        if walk[-1] not in claimed:
+            continue
+        length = dist[leaf] - dist[walk[-1]]
+        if length < min_len:
+            continue
+        claimed.update(walk)
+        out.append(walk[::-1])  # junction (or start) outward
+    return out
+
+
+def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: float = 0.35, *,
+                 exclude: np.ndarray | None = None, initial_damage: np.ndarray | None = None,
+                 attach_radius: float | None = None, min_branch: float | None = None,
+                 closing: bool = False) -> pd.DataFrame:
+    """Crack path from a damage field: DataFrame ``branch, x_mm, y_mm``, each branch from its tip outward.
+
+    x (n,2) m on the uniform node grid of spacing dx; tips [(x, y)] m. Pre-crack damage is left out by
+    ``exclude`` (bool mask of nodes) and/or ``initial_damage`` (nodes already >= threshold at t = 0).
+    Only skeleton parts within ``attach_radius`` (default 4 dx) of a tip are kept; branches shorter than
+    ``min_branch`` (default 3 dx) are skeleton spurs and dropped; ``closing`` (3x3 binary closing before
+    thinning) bridges one-node gaps in patchy fields but moves junctions outward. Branch numbers run over all tips, in the
+    order of ``tips``; branch 0 of each tip starts at the tip itself.
+    """
+    threshold = check_threshold(threshold)
+    x = np.asarray(x, float)
+    damage = np.asarray(damage, float)
+    attach = 4.0 * dx if attach_radius is None else attach_radius
+    min_len = 3.0 * dx if min_branch is None else min_branch
+    mask = damage >= threshold
+    if exclude is not None:
+        mask &= ~np.asarray(exclude, bool)
+    if initial_damage is not None:
+        mask &= ~(np.asarray(initial_damage, float) >= threshold)
+    empty = pd.DataFrame({"branch": pd.Series([], dtype=int), "x_mm": pd.Series([], dtype=float),
+                          "y_mm": pd.Series([], dtype=float)})
+    tips = [tuple(map(float, t)) for t in tips]
+    if not mask.any() or not tips:
+        return empty
+    pts, g = _skeleton_graph(x, mask, dx, closing)
+    if len(pts) == 0:
+        return empty
+    starts = []
+    for t in tips:
+        d = np.hypot(pts[:, 0] - t[0], pts[:, 1] - t[1])
+        k = int(np.argmin(d))
+        starts.append(k if d[k] <= attach else -1)
+    valid = [s for s in starts if s >= 0]
+    if not valid:
+        return empty
+    dist, pred, src = dijkstra(g, indices=sorted(set(valid)), min_only=True, return_predecessors=True)
+    rows = []
+    branch = 0
+    for t, s in zip(tips, starts):
+        if s < 0:
+            continue
+        nodes = np.flatnonzero((src == s) & np.isfinite(dist))
+        for bi, walk in enumerate(_tree_branches(dist, pred, nodes, s, min_len)):
+            xy = pts[walk]
+            if bi == 0:
+                xy = np.vstack([t, xy])
+            rows.append(pd.DataFrame({"branch": branch, "x_mm": xy[:, 0] * 1e3, "y_mm": xy[:, 1] * 1e3}))
+            branch += 1
+    if not rows:
+        return empty
+    return pd.concat(rows, ignore_index=True)
+
+
+def branches(path_df: pd.DataFrame) -> list[np.ndarray]:
+    """The path's branches as (k,2) arrays in mm, in branch order."""
+    if path_df is None or len(path_df) == 0:
+        return []
+    return [g[["x_mm", "y_mm"]].to_numpy(float) for _, g in path_df.groupby("branch", sort=True)]
+
+
+def path_to_csv(path_df: pd.DataFrame) -> str:
+    df = path_df[COLUMNS] if len(path_df) else pd.DataFrame(columns=COLUMNS)
+    return df.to_csv(index=False, float_format="%.6g")
+
+
+def write_path_csv(path: str | Path, path_df: pd.DataFrame) -> Path:
+    """Write ``path.csv`` (columns branch, x_mm, y_mm) atomically."""
+    p = Path(path)
+    write_text(p, path_to_csv(path_df))
+    return p
