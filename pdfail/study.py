@@ -269,7 +269,7 @@ def _reference(entry: CaseEntry, cfg: CaseCfg, cfile: str | None, study_dir: Pat
         if path is None:
             return None
     try:
-        return load_reference(path)
+        return load_reference(path, cfg=cfg)
     except PdfailError:
         raise
     except Exception as exc:  # a reference loader bug must still be a one-line error
@@ -308,6 +308,20 @@ def _analysis_hash(reference: Any, threshold: float) -> str:
         ref = {"kind": getattr(reference, "kind", None), "kink": getattr(reference, "kink_angle_deg", None),
                "points": None if pts is None else [[float(a) for a in p] for p in pts]}
     return config_hash({"threshold": threshold, "reference": ref})
+
+
+def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str) -> None:
+    """Bind the criterion to the case's constants on a one-bond model: catches missing material strengths."""
+    from .criteria import CriterionContext
+    from .materials import Material
+
+    mc, dc = cfg.material, cfg.discretization
+    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0, mc.sigma_t, mc.sigma_c)
+    try:
+        cls(cls.parse_params(params)).bind(CriterionContext(material, dc.horizon, dc.spacing, cfg.thickness,
+                                                            dc.influence, 1, 1))
+    except PdfailError as exc:
+        raise ConfigError(f"{exc} (case {case!r})", file=file, field=field) from None
 
 
 def parse_study(data: Any, *, file: str) -> StudyCfg:
@@ -361,7 +375,7 @@ def load_study(path: str | Path) -> Study:
         sweeps = entry.sweeps if entry.sweeps is not None else cfg.sweeps
         ahash = _analysis_hash(reference, cfg.outputs.threshold)
         for h, m, tag in _points(sweeps, base, cfg.base_resolution):
-            for ce, clabel in crits:
+            for j, (ce, clabel) in enumerate(crits):
                 disc = ccfg.discretization.model_copy(update={"horizon": h, "m": m, "dx": None})
                 data = ccfg.model_copy(update={"discretization": disc,
                                                "criterion": CriterionCfg(name=ce.name, params=ce.params)})
@@ -370,6 +384,7 @@ def load_study(path: str | Path) -> Study:
                     rcfg = parse_case(data.model_dump(mode="json"), file=cfile)
                 except ConfigError as exc:
                     raise ConfigError(f"{exc} ({where})", file=file) from None
+                _dry_bind(registry[ce.name], ce.params, rcfg, file, f"criteria.{j}", label)
                 resolved = rcfg.model_dump(mode="json")
                 rid = run_id(label, clabel, h, m)
                 if any(r.run_id == rid for r in runs):
