@@ -252,7 +252,7 @@ def _resolve_case(entry: CaseEntry, i: int, dirs: list[Path], study_dir: Path, f
 
 
 def _reference(entry: CaseEntry, cfg: CaseCfg, cfile: str | None, study_dir: Path, file: str, i: int):
-    from .reference import load_reference, theory_reference
+    from .reference import theory_reference
 
     ref = entry.reference
     if ref is False:
@@ -263,11 +263,19 @@ def _reference(entry: CaseEntry, cfg: CaseCfg, cfile: str | None, study_dir: Pat
         path = study_dir / ref
         if not path.is_file():
             raise ConfigError(f"reference file {ref!r} not found", file=file, field=f"cases.{i}.reference")
-    else:
-        roots = [study_dir] + ([Path(cfile).parent.parent] if cfile else [])
-        path = next((p for r in roots if (p := r / "references" / f"{cfg.name}.yaml").is_file()), None)
-        if path is None:
-            return None
+    else:  # references/<case>.yaml or references/<case>_*.yaml; experiment before simulation before theory
+        roots = list(dict.fromkeys([study_dir.resolve()] + ([Path(cfile).resolve().parent.parent] if cfile else [])))
+        found = [p for r in roots for p in [r / "references" / f"{cfg.name}.yaml",
+                                            *sorted((r / "references").glob(f"{cfg.name}_*.yaml"))] if p.is_file()]
+        refs = [_load_ref(p, cfg) for p in found]
+        order = {"experiment": 0, "simulation": 1, "theory": 2}
+        return min(refs, key=lambda r: order.get(r.kind, 3)) if refs else None
+    return _load_ref(path, cfg)
+
+
+def _load_ref(path: Path, cfg: CaseCfg):
+    from .reference import load_reference
+
     try:
         return load_reference(path, cfg=cfg)
     except PdfailError:
