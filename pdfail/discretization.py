@@ -91,6 +91,10 @@ def make_stencil(dx: float, horizon: float, influence: str = "one", volume_corre
     else:
         keep = (d > 0) & (d <= reach + 1e-9)
     a, b, d = a[keep], b[keep], d[keep]
+    # order entries as a CSR row of an interior node is ordered (node index grows with y, then x), so that
+    # for a node with its full family the k-th bond of the row has stencil id k (a fast path in the kernels)
+    order = np.lexsort((a, b))
+    a, b, d = a[order], b[order], d[order]
     length = d * dx
     if volume_correction == "partial_area":
         beta = np.where(length > horizon - dx / 2, (horizon + dx / 2 - length) / dx, 1.0)

@@ -14,7 +14,11 @@ import math
 import numba as nb
 import numpy as np
 
-_opts = dict(parallel=True, cache=True, fastmath=False, nogil=True)
+#: Floating-point reassociation lets LLVM vectorise the row reductions; no 'nnan'/'ninf', so a NaN from an
+#: unstable run still propagates and is caught. The summation order is fixed by the row length, not by the
+#: thread count, so results stay bitwise reproducible.
+_fm = {"reassoc", "contract", "nsz", "arcp"}
+_opts = dict(parallel=True, cache=True, fastmath=_fm, nogil=True)
 
 
 @nb.njit(**_opts)
@@ -29,21 +33,52 @@ def weighted_volume(row_ptr, sid, alive, s_wv, s_len, out_m):
         out_m[i] = acc
 
 
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _extension(s, j, uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy):
+    """(Y_x, Y_y, |Y|, e) of the bond with stencil id s to node j."""
+    yx = s_xi_x[s] + (ux[j] - uxi)
+    yy = s_xi_y[s] + (uy[j] - uyi)
+    l = math.sqrt(yx * yx + yy * yy)
+    return yx, yy, l, l - s_len[s]
+
+
 @nb.njit(**_opts)
 def dilatation(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, theta):
     """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2)."""
+    S = len(s_len)
     for i in nb.prange(len(theta)):
         uxi, uyi = ux[i], uy[i]
+        a, b = row_ptr[i], row_ptr[i + 1]
         acc = 0.0
-        for k in range(row_ptr[i], row_ptr[i + 1]):
-            if alive[k]:
+        if b - a == S:  # full family: the k-th bond of the row has stencil id k
+            for s in range(S):
+                k = a + s
+                yx, yy, l, e = _extension(s, col[k], uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+                acc += alive[k] * (s_wv[s] * s_len[s]) * e
+        else:
+            for k in range(a, b):
                 s = sid[k]
-                j = col[k]
-                yx = s_xi_x[s] + ux[j] - uxi
-                yy = s_xi_y[s] + uy[j] - uyi
-                L = s_len[s]
-                acc += s_wv[s] * L * (math.sqrt(yx * yx + yy * yy) - L)
+                yx, yy, l, e = _extension(s, col[k], uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+                acc += alive[k] * (s_wv[s] * s_len[s]) * e
         theta[i] = two_f * inv_m[i] * acc
+
+
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _shape_and_gradient(kxx, kxy, kyy, hxx, hxy, hyx, hyy, rcond_min):
+    """F - I = H K^-1 from K = sum w xi(x)xi and H = sum w eta(x)xi (paper eqs. 10-11, since Y = xi + eta);
+    ok = False when K is singular or ill-conditioned (eigenvalue ratio < rcond_min)."""
+    tr = kxx + kyy
+    det = kxx * kyy - kxy * kxy
+    disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
+    lmax = 0.5 * tr + disc
+    if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
+        return False, 0.0, 0.0, 0.0, 0.0
+    inv = 1.0 / det
+    gxx = (hxx * kyy - hxy * kxy) * inv
+    gxy = (-hxx * kxy + hxy * kxx) * inv
+    gyx = (hyx * kyy - hyy * kxy) * inv
+    gyy = (-hyx * kxy + hyy * kxx) * inv
+    return True, gxx, gxy, gyx, gyy
 
 
 @nb.njit(**_opts)
@@ -55,58 +90,52 @@ def dilatation_and_stress(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv,
     sigma_xx = C11 exx + C12 eyy, sigma_yy = C12 exx + C11 eyy, sigma_xy = 2 G exy. A node whose K has
     eigenvalue ratio below ``rcond_min`` gets valid = 0 and zero stress.
     """
+    S = len(s_len)
     for i in nb.prange(len(theta)):
         uxi, uyi = ux[i], uy[i]
+        a, b = row_ptr[i], row_ptr[i + 1]
         acc = 0.0
         kxx = 0.0
         kxy = 0.0
         kyy = 0.0
-        nxx = 0.0
-        nxy = 0.0
-        nyx = 0.0
-        nyy = 0.0
-        for k in range(row_ptr[i], row_ptr[i + 1]):
-            if alive[k]:
-                s = sid[k]
-                j = col[k]
-                xx = s_xi_x[s]
-                xy = s_xi_y[s]
-                yx = xx + ux[j] - uxi
-                yy = xy + uy[j] - uyi
-                L = s_len[s]
-                w = s_wv[s]
-                acc += w * L * (math.sqrt(yx * yx + yy * yy) - L)
-                kxx += w * xx * xx
-                kxy += w * xx * xy
-                kyy += w * xy * xy
-                nxx += w * yx * xx
-                nxy += w * yx * xy
-                nyx += w * yy * xx
-                nyy += w * yy * xy
+        hxx = 0.0
+        hxy = 0.0
+        hyx = 0.0
+        hyy = 0.0
+        full = b - a == S
+        for k in range(a, b):
+            s = k - a if full else sid[k]
+            j = col[k]
+            ex = ux[j] - uxi
+            ey = uy[j] - uyi
+            xx = s_xi_x[s]
+            xy = s_xi_y[s]
+            yx = xx + ex
+            yy = xy + ey
+            w = alive[k] * s_wv[s]
+            L = s_len[s]
+            acc += w * L * (math.sqrt(yx * yx + yy * yy) - L)
+            wx = w * xx
+            wy = w * xy
+            kxx += wx * xx
+            kxy += wx * xy
+            kyy += wy * xy
+            hxx += ex * wx
+            hxy += ex * wy
+            hyx += ey * wx
+            hyy += ey * wy
         theta[i] = two_f * inv_m[i] * acc
-        tr = kxx + kyy
-        det = kxx * kyy - kxy * kxy
-        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
-        lmax = 0.5 * tr + disc
-        lmin = 0.5 * tr - disc
-        if lmax <= 0.0 or lmin < rcond_min * lmax:
+        ok, gxx, gxy, gyx, gyy = _shape_and_gradient(kxx, kxy, kyy, hxx, hxy, hyx, hyy, rcond_min)
+        if not ok:
             valid[i] = 0
             sxx[i] = 0.0
             syy[i] = 0.0
             sxy[i] = 0.0
             continue
         valid[i] = 1
-        inv = 1.0 / det
-        # F = N K^-1 with K^-1 = [[kyy, -kxy], [-kxy, kxx]] / det
-        fxx = (nxx * kyy - nxy * kxy) * inv
-        fxy = (-nxx * kxy + nxy * kxx) * inv
-        fyx = (nyx * kyy - nyy * kxy) * inv
-        fyy = (-nyx * kxy + nyy * kxx) * inv
-        exx = fxx - 1.0
-        eyy = fyy - 1.0
-        exy = 0.5 * (fxy + fyx)
-        sxx[i] = C11 * exx + C12 * eyy
-        syy[i] = C12 * exx + C11 * eyy
+        exy = 0.5 * (gxy + gyx)
+        sxx[i] = C11 * gxx + C12 * gyy
+        syy[i] = C12 * gxx + C11 * gyy
         sxy[i] = 2.0 * G * exy
 
 
@@ -162,34 +191,45 @@ def force_state_coefficients(theta, inv_m, A, B, p, q):
         q[i] = B * inv_m[i]
 
 
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
+                want_stretch, stretch):
+    yx, yy, l, e = _extension(s, j, uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+    L = s_len[s]
+    T = alive[k] * s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e)
+    if use_scf:
+        T *= scf[k]
+    T /= l
+    if want_stretch:
+        stretch[k] = alive[k] * (e / L)
+    return T * yx, T * yy
+
+
 @nb.njit(**_opts)
 def force(row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy,
           want_stretch, stretch):
-    """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2), optionally the bond stretch e/|xi|."""
+    """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2), optionally the bond stretch e/|xi|
+    (0 for broken bonds)."""
+    S = len(s_len)
     for i in nb.prange(len(fx)):
         uxi, uyi = ux[i], uy[i]
         pi, qi = p[i], q[i]
+        a, b = row_ptr[i], row_ptr[i + 1]
         ax = 0.0
         ay = 0.0
-        for k in range(row_ptr[i], row_ptr[i + 1]):
-            if alive[k]:
-                s = sid[k]
-                j = col[k]
-                yx = s_xi_x[s] + ux[j] - uxi
-                yy = s_xi_y[s] + uy[j] - uyi
-                L = s_len[s]
-                l = math.sqrt(yx * yx + yy * yy)
-                e = l - L
-                T = s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e)
-                if use_scf:
-                    T *= scf[k]
-                T /= l
-                ax += T * yx
-                ay += T * yy
-                if want_stretch:
-                    stretch[k] = e / L
-            elif want_stretch:
-                stretch[k] = 0.0
+        if b - a == S:
+            for s in range(S):
+                k = a + s
+                gx, gy = _pair_force(k, s, col[k], uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len,
+                                     s_wv, ux, uy, p, q, want_stretch, stretch)
+                ax += gx
+                ay += gy
+        else:
+            for k in range(a, b):
+                gx, gy = _pair_force(k, sid[k], col[k], uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y,
+                                     s_len, s_wv, ux, uy, p, q, want_stretch, stretch)
+                ax += gx
+                ay += gy
         fx[i] = ax
         fy[i] = ay
 
