@@ -122,3 +122,14 @@ def test_dask_gives_the_same_summary_as_local(local_study, tmp_path):
     local = pd.read_csv(out / "summary.csv")[STABLE]
     dask = pd.read_csv(tmp_path / "dask" / "summary.csv")[STABLE]
     pd.testing.assert_frame_equal(local, dask)
+
+
+def test_dask_client_to_a_scheduler_address(local_study, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    path, out = local_study
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as lc:
+        run_study(load_study(path), tmp_path / "remote", executor="dask", scheduler=lc.scheduler_address,
+                  progress=None)
+    remote = pd.read_csv(tmp_path / "remote" / "summary.csv")
+    assert (remote["status"] == "ok").all()
+    pd.testing.assert_frame_equal(pd.read_csv(out / "summary.csv")[STABLE], remote[STABLE])
