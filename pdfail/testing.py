@@ -14,8 +14,8 @@ displacement (no dynamics), so a test is exact, fast and independent of the crit
 - the mask is None or a bool array of shape (n_bonds,), and ``propose`` never writes the fields;
 - nothing breaks at zero load (and under a rigid translation);
 - something breaks when the plate is stretched uniaxially beyond the threshold (up to ``max_strain``);
-- broken bonds stay broken (the criterion cannot revive them, and never proposes a broken one twice
-  in a way that changes the pair count);
+- broken bonds stay broken, and the criterion proposes intact bonds only (a stale entry left in a
+  reused mask buffer shows up as a proposed broken bond);
 - parameters are validated: an unknown key, and each ``invalid`` dict, raise ConfigError naming the
   criterion and the parameter;
 - two identical runs break the same bonds at the same steps.

@@ -43,13 +43,11 @@ def _principal(a, b, c):
 
 @nb.njit(cache=True, inline="always")
 def _node_measure(rule, a, b, c, nu_zz):
-    """The node's equivalent stress for ``rule``: sigma_1 (MNSC), tau_max (Tresca), sigma_vm (Mises).
+    """The node's equivalent stress for Tresca (tau_max) or Mises (sigma_vm) (REFERENCE §4).
 
-    sigma_zz = nu_zz (sxx + syy): 0 in plane stress, nu in plane strain (REFERENCE §4).
+    sigma_zz = nu_zz (sxx + syy): 0 in plane stress, nu in plane strain.
     """
     s1, s2 = _principal(a, b, c)
-    if rule == RULE_MNSC:
-        return s1
     s3 = nu_zz * (a + b)
     if rule == RULE_TRESCA:
         return 0.5 * max(abs(s1 - s2), abs(s1 - s3), abs(s2 - s3))
@@ -112,17 +110,6 @@ def two_stage_kernel(rule, mode, thr, thr_c, nu_zz, row_ptr, col, sid, alive, s_
             if hit:
                 count += 1
     return count
-
-
-def normal_and_shear(stress: np.ndarray, cos_a: np.ndarray, sin_a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """sigma_n(alpha) and tau(alpha) on the plane normal to direction alpha (REFERENCE §4), vectorised.
-
-    ``stress`` is (3, ...) rows sxx, syy, sxy broadcast against the angle arrays.
-    """
-    a, b, c = stress
-    sn = a * cos_a**2 + b * sin_a**2 + 2.0 * c * sin_a * cos_a
-    tau = (b - a) * sin_a * cos_a + c * (cos_a**2 - sin_a**2)
-    return sn, tau
 
 
 class TwoStageStressCriterion(FailureCriterion):
