@@ -5,8 +5,9 @@ Definitions (all lengths in mm, angles in degrees counter-clockwise from +x in t
 * mean deviation: symmetric mean distance, (mean_{p in A} d(p, B) + mean_{q in B} d(q, A)) / 2, with
   A, B sampled uniformly in arc length (step dx/4); two parallel lines d apart give d.
 * Hausdorff distance: max of the two directed maxima over the same samples (shapely distances).
-* kink angle: direction of a total-least-squares line through the first ``kink_fit_dx`` * dx of the
-  branch that starts at the tip, oriented away from the tip; the error is wrapped into (-180, 180].
+* kink angle: direction of the total-least-squares line through the tip's branch 0 between 2 dx and
+  (2 + ``kink_fit_dx``) dx of arc length from the tip (default 6 dx of growth; the first 2 dx bend
+  around the excluded pre-crack nodes), oriented away from the tip; the error is wrapped into (-180, 180]. A one-node jog of the centre line limits it to about atan(1/6) = 9 deg on coarse grids.
 * path-length ratio: simulated length (the tip's branches) / reference length.
 The simulated path compared is the group of branches of the tip nearest the reference's first point; a
 ``theory`` reference (a kink-angle line) is compared with the first ``length_mm`` of the path only.
@@ -105,13 +106,16 @@ def deviation(a: list[np.ndarray], b: list[np.ndarray], step: float) -> tuple[fl
     return float(0.5 * (dab.mean() + dba.mean())), float(max(dab.max(), dba.max()))
 
 
-def initial_direction(line: np.ndarray, fit_length: float) -> float:
-    """Angle (deg) of the total-least-squares line through the first ``fit_length`` of ``line``."""
+def initial_direction(line: np.ndarray, fit_length: float, skip: float = 0.0) -> float:
+    """Angle (deg) of the total-least-squares line through the part of ``line`` between arc lengths ``skip``
+    and ``fit_length``, oriented from its first point outward."""
     if len(line) < 2 or polyline_length(line) < 1e-12:
         return NAN
     seg = clip_length(line, fit_length)
-    c = seg - seg.mean(axis=0)
-    _, _, vt = np.linalg.svd(c, full_matrices=False)
+    s = np.cumsum(np.r_[0.0, np.hypot(*np.diff(seg, axis=0).T)])
+    if (s >= skip).sum() >= 2:
+        seg = seg[s >= skip]
+    _, _, vt = np.linalg.svd(seg - seg.mean(axis=0), full_matrices=False)
     d = vt[0]
     if np.dot(d, seg[-1] - seg[0]) < 0:
         d = -d
@@ -122,11 +126,12 @@ def wrap180(a: float) -> float:
     return NAN if not math.isfinite(a) else -((-a + 180.0) % 360.0 - 180.0)
 
 
-def tip_history(x, snap_time, snap_damage, dx, tips, threshold=0.35, **extract_kw) -> pd.DataFrame:
+def tip_history(x, snap_time, snap_damage, dx, tips, threshold=0.35, window: int = 5, **extract_kw) -> pd.DataFrame:
     """Crack-tip advance (mm along the path) per tip and snapshot; the first snapshot is the pre-crack state.
 
-    Columns: time_s, tip, advance_mm, speed_m_s (mean speed since the previous snapshot, advance made
-    monotone first so extraction jitter does not give negative speeds).
+    Columns: time_s, tip, advance_mm, speed_m_s: the least-squares slope of the advance over a centred
+    window of ``window`` snapshots (the advance is made monotone first); skeleton jitter of about one dx
+    then costs about dx / ((window - 1) snapshot interval) in speed.
     """
     snap_time = np.asarray(snap_time, float)
     tips = [tuple(t) for t in tips]
@@ -137,17 +142,21 @@ def tip_history(x, snap_time, snap_damage, dx, tips, threshold=0.35, **extract_k
         groups = group_by_tip(df, np.asarray(tips) * 1e3)
         adv[k] = [tip_reach(g) for g in groups]
     adv = np.maximum.accumulate(adv, axis=0)
-    dt = np.diff(snap_time)
     speed = np.zeros_like(adv)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        speed[1:] = np.where(dt[:, None] > 0, np.diff(adv, axis=0) * 1e-3 / dt[:, None], 0.0)
+    h = max(1, int(window) // 2)
+    for k in range(1, len(snap_time)):
+        lo, hi = max(0, k - h), min(len(snap_time), k + h + 1)
+        t = snap_time[lo:hi]
+        if len(t) >= 2 and np.ptp(t) > 0:
+            tc = t - t.mean()
+            speed[k] = (tc @ (adv[lo:hi] - adv[lo:hi].mean(axis=0))) / (tc @ tc) * 1e-3
     rows = [(snap_time[k], i, adv[k, i], speed[k, i]) for k in range(len(snap_time)) for i in range(len(tips))]
     return pd.DataFrame(rows, columns=["time_s", "tip", "advance_mm", "speed_m_s"])
 
 
 def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips_mm, dx_mm: float,
                  snap_time=None, snap_damage=None, x=None, rayleigh_speed=None, threshold: float = 0.35,
-                 kink_fit_dx: float = 5.0, history: pd.DataFrame | None = None) -> dict:
+                 kink_fit_dx: float = 6.0, history: pd.DataFrame | None = None) -> dict:
     """Path metrics (see module doc); NaN where not computable (no reference, no growth, no snapshots)."""
     out = {k: NAN for k in KEYS}
     tips_mm = np.asarray(tips_mm, float).reshape(-1, 2)
@@ -165,9 +174,8 @@ def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips
     elif len(groups):
         grp = next((g for g in groups if g), [])
     if grp:
-        # the first point of a tip's branch 0 is the tip itself; the fit uses the grown centre line only
-        main = grp[0][1:] if len(grp[0]) > 2 else grp[0]
-        out["kink_angle_deg"] = initial_direction(main, fit)
+        # skip the first 2 dx: there the centre line bends around the excluded pre-crack nodes
+        out["kink_angle_deg"] = initial_direction(grp[0], fit + 2.0 * dx_mm, skip=2.0 * dx_mm)
     if reference is not None:
         rk = reference.kink_angle_deg
         out["reference_kink_angle_deg"] = float(rk) if rk is not None else initial_direction(reference.points_mm, fit)

@@ -124,7 +124,7 @@ def _tree_branches(dist, pred, nodes, start, min_len):
         if walk[-1] not in claimed:
             continue
         length = dist[leaf] - dist[walk[-1]]
-        if length < min_len:
+        if out and length < min_len:  # spurs: only side branches must be min_len long
             continue
         claimed.update(walk)
         out.append(walk[::-1])  # junction (or start) outward
@@ -140,7 +140,7 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     x (n,2) m on the uniform node grid of spacing dx; tips [(x, y)] m. Pre-crack damage is left out by
     ``exclude`` (bool mask of nodes) and/or ``initial_damage`` (nodes already >= threshold at t = 0).
     Only skeleton parts within ``attach_radius`` (default 4 dx) of a tip are kept; branches shorter than
-    ``min_branch`` (default 3 dx) are skeleton spurs and dropped; ``closing`` (3x3 binary closing before
+    ``min_branch`` (default 3 dx) are skeleton spurs and dropped (the first one of a tip is always kept); ``closing`` (3x3 binary closing before
     thinning) bridges one-node gaps in patchy fields but moves junctions outward. Branch numbers run over all tips, in the
     order of ``tips``; branch 0 of each tip starts at the tip itself.
     """

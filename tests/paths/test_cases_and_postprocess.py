@@ -1,0 +1,66 @@
+"""Case catalogue sanity (tips, materials) and analyse_run on a synthetic result.npz."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pdfail.config import load_case
+from pdfail.paths import crack_tips
+from pdfail.postprocess import analyse_run
+from pdfail.reference import load_reference
+
+from .synth import band
+
+ROOT = Path(__file__).resolve().parents[2]
+CASES = ROOT / "studies" / "cases"
+EXPECTED_TIPS = {"dlsp_a00": 2, "dlsp_a30": 2, "dlsp_a45": 2, "dlsp_a62p5": 2, "pmma_beam_e0": 1,
+                 "pmma_beam_e01": 1, "concrete_beam_offset": 1, "kalthoff_winkler": 2, "glass_branching": 1,
+                 "scb_pmma_b30": 1}
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_TIPS))
+def test_case_files_parse_with_tips_and_strengths(name):
+    cfg = load_case(CASES / f"{name}.yaml")
+    assert cfg.name == name
+    assert len(crack_tips(cfg)) == EXPECTED_TIPS[name]
+    m = cfg.material
+    assert m.G0 and m.sigma_t  # both critical_stretch and mnsc can run
+    assert cfg.criterion.name == "critical_stretch"
+
+
+def test_scb_tip_is_where_the_paper_puts_it():
+    (tip,) = crack_tips(load_case(CASES / "scb_pmma_b30.yaml"))
+    assert tip == pytest.approx((0.0075, 0.01299), abs=1e-5)
+
+
+def test_analyse_run_on_a_synthetic_result(tmp_path):
+    cfg = load_case(CASES / "kalthoff_winkler.yaml")
+    dx = 1e-3
+    g = (np.arange(100) + 0.5) * dx
+    h = -0.1 + (np.arange(200) + 0.5) * dx
+    X, Y = np.meshgrid(g, h)
+    x = np.column_stack([X.ravel(), Y.ravel()])
+    notches = [[(0.0, 0.025), (0.05, 0.025)], [(0.0, -0.025), (0.05, -0.025)]]
+    a = np.radians(70)
+    up = [(0.05, 0.025), (0.05 + 0.06 * np.cos(a), 0.025 + 0.06 * np.sin(a))]
+    down = [(0.05, -0.025), (0.05 + 0.06 * np.cos(a), -0.025 - 0.06 * np.sin(a))]
+    phi0 = band(x, notches)
+    snaps = [phi0]
+    for f in np.linspace(0.1, 1.0, 10):
+        cut = lambda l: [l[0], tuple(np.add(l[0], f * np.subtract(l[1], l[0])))]
+        snaps.append(band(x, notches + [cut(up), cut(down)]))
+    t = np.arange(11) * 5e-6
+    np.savez(tmp_path / "result.npz", x=x, damage=snaps[-1], snap_time=t,
+             snap_damage=np.array(snaps, np.float32))
+    ref = load_reference(ROOT / "studies" / "references" / "kalthoff_winkler_70.yaml", cfg=cfg)
+    path, m = analyse_run(tmp_path, cfg, ref)
+    assert sorted(pd.read_csv(tmp_path / "path.csv")["branch"].unique()) == [0, 1]
+    assert (tmp_path / "tip_history.csv").is_file()
+    assert abs(m["kink_angle_error_deg"]) < 5.0
+    assert m["hausdorff_mm"] <= 1.5 and m["mean_deviation_mm"] <= 0.5  # vs a 10 mm theory line, 1 mm grid
+    assert m["crack_length_mm"] == pytest.approx(120.0, rel=0.05)
+    assert m["initiation_time_s"] == pytest.approx(5e-6, abs=6e-6)
+    assert m["max_tip_speed_over_cR"] < 1.0  # 6 mm / 5 us = 1200 m/s < c_R(steel) ~ 2800 m/s

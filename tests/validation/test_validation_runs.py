@@ -1,0 +1,47 @@
+"""Validation runs (slow, opt-in: ``pytest -m slow tests/validation``); numbers go to docs/validation.md."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from pdfail.config import load_case
+from pdfail.postprocess import analyse_run
+from pdfail.reference import load_reference
+from pdfail.run import run_case
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.slow
+
+
+def run(name, tmp_path, criterion=None, ref=None):
+    cfg = load_case(ROOT / "studies" / "cases" / f"{name}.yaml")
+    if criterion:
+        cfg = cfg.model_copy(update={"criterion": cfg.criterion.model_copy(update={"name": criterion})})
+    out = run_case(cfg, tmp_path / name, progress=False)
+    assert out.status == "ok"
+    reference = load_reference(ROOT / "studies" / "references" / f"{ref}.yaml", cfg=cfg) if ref else None
+    return analyse_run(tmp_path / name, cfg, reference)
+
+
+def test_kalthoff_winkler_angle_70_pm_5(tmp_path):
+    _, m = run("kalthoff_winkler", tmp_path, ref="kalthoff_winkler_70")
+    assert abs(m["kink_angle_error_deg"]) <= 5.0
+    assert m["max_tip_speed_over_cR"] <= 1.0
+
+
+def test_glass_branches(tmp_path):
+    path, m = run("glass_branching", tmp_path)
+    assert m["n_branches"] >= 2
+    assert m["max_tip_speed_over_cR"] <= 1.0
+
+
+@pytest.mark.parametrize("name, ref", [("dlsp_a30", "dlsp_a30_mts"), ("dlsp_a45", "dlsp_a45_mts"),
+                                       ("dlsp_a62p5", "dlsp_a62p5_mts"), ("scb_pmma_b30", "scb_pmma_b30_experiment")])
+def test_mnsc_vs_critical_stretch_kink(tmp_path, name, ref):
+    """The paper's claim: MNSC follows the mixed-mode kink better than critical stretch."""
+    if ref.startswith("scb") and not (ROOT.parent / "shared" / "reference-data").is_dir():
+        pytest.skip("shared SCB reference data not found (not part of the repository)")
+    _, cs = run(name, tmp_path / "cs", ref=ref)
+    _, mn = run(name, tmp_path / "mnsc", criterion="mnsc", ref=ref)
+    assert abs(mn["kink_angle_error_deg"]) <= abs(cs["kink_angle_error_deg"])
