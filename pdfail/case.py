@@ -73,11 +73,12 @@ class BuiltCase:
     dt_stable: float
     n_steps: int
     initial_velocity: tuple[np.ndarray, np.ndarray]
+    protected: np.ndarray | None = None
 
     def simulation(self) -> Simulation:
         extra = frozenset(self.cfg.output.fields)
         sim = Simulation(self.model, self.loading, self.criterion, dt=self.dt, damping=self.cfg.damping,
-                         extra_fields=extra)
+                         extra_fields=extra, protected=self.protected)
         sim.set_velocity(*self.initial_velocity)
         return sim
 
@@ -143,6 +144,9 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
         for comp in COMPONENTS[ic.component]:
             (vx, vy)[comp][idx] = ic.value
     loading = Loading(disc.n_nodes, constraints, loads)
+    protected = np.zeros(disc.n_nodes, bool)
+    for i, name in enumerate(cfg.no_fail):
+        protected[nodes(f"no_fail.{i}", name)] = True
 
     criterion = None
     if cfg.criterion is not None:
@@ -154,7 +158,8 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
         criterion = cls(params)
         d = disc
         try:
-            criterion.bind(CriterionContext(material, d.horizon, d.dx, d.thickness, d.influence, d.n_nodes, d.n_bonds))
+            criterion.bind(CriterionContext(material, d.horizon, d.dx, d.thickness, d.influence, d.n_nodes, d.n_bonds,
+                                            d.stencil))
         except PdfailError as exc:
             raise err("criterion", str(exc)) from None
 
@@ -165,5 +170,6 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
         raise err("time.dt", f"dt {dt:.4g} s exceeds the stable estimate {dt_stable:.4g} s "
                              "(set time.allow_unstable_dt: true to force it)")
     n_steps = tc.steps if tc.steps is not None else steps_for(tc.end_time, dt)
-    built = BuiltCase(cfg, shape, disc, model, sets, loading, criterion, dt, dt_stable, n_steps, (vx, vy))
+    built = BuiltCase(cfg, shape, disc, model, sets, loading, criterion, dt, dt_stable, n_steps, (vx, vy),
+                      protected if protected.any() else None)
     return built

@@ -262,6 +262,8 @@ class CaseCfg(Strict):
     boundary_conditions: list[BoundaryConditionCfg] = Field(default_factory=list)
     loads: list[LoadCfg] = Field(default_factory=list)
     initial_conditions: list[InitialVelocityCfg] = Field(default_factory=list)
+    no_fail: list[str] = Field(default_factory=list,
+                               description="node sets whose bonds never break (grips, supports, load points)")
     damping: NonNegativeFloat = Field(0.0, description="mass-proportional damping, 1/s")
     time: TimeCfg
     criterion: CriterionCfg | None = None

@@ -40,6 +40,7 @@ class CriterionContext:
     influence: str
     n_nodes: int
     n_bonds: int
+    stencil: "Stencil | None" = None  # per-offset bond tables (xi_x, xi_y, length, omega, beta)
 
 
 @dataclass

@@ -21,7 +21,7 @@ INFLUENCES = ("one", "inverse_length")
 VOLUME_CORRECTIONS = ("none", "partial_area")
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity
 class Stencil:
     """Per-offset bond tables: offsets in grid units, xi (m), |xi| (m), omega and beta (REFERENCE §6)."""
 

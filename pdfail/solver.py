@@ -24,7 +24,8 @@ class Simulation:
     """One run of a model with a loading and (optionally) a failure criterion."""
 
     def __init__(self, model: Model, loading: Loading | None = None, criterion: FailureCriterion | None = None, *,
-                 dt: float, damping: float = 0.0, extra_fields: frozenset[str] = frozenset()):
+                 dt: float, damping: float = 0.0, extra_fields: frozenset[str] = frozenset(),
+                 protected: np.ndarray | None = None):
         d = model.disc
         n, nb = d.n_nodes, d.n_bonds
         self.model = model
@@ -53,6 +54,7 @@ class Simulation:
             self._t_old = np.zeros(nb, np.float32)
         else:
             self.work = None
+        self.protected = None if protected is None else np.asarray(protected, bool)  # nodes whose bonds never break
         self.time = 0.0
         self.step_count = 0
         self.broken_pairs = 0
@@ -60,7 +62,9 @@ class Simulation:
         self._ready = False
         if criterion is not None:
             mat = model.material
-            criterion.bind(CriterionContext(mat, d.horizon, d.dx, d.thickness, d.influence, n, nb))
+            ctx = CriterionContext(mat, d.horizon, d.dx, d.thickness, d.influence, n, nb, d.stencil)
+            if criterion.context != ctx:  # build_case binds once already to validate the parameters
+                criterion.bind(ctx)
 
     # ------------------------------------------------------------------ state set-up
     def set_displacement(self, ux: np.ndarray, uy: np.ndarray) -> None:
@@ -145,6 +149,10 @@ class Simulation:
             raise PdfailError(f"criterion {self.criterion.name!r} returned a mask of dtype {mask.dtype} and shape "
                               f"{mask.shape}; expected bool of shape {self.alive.shape}")
         ks = np.flatnonzero(mask)
+        if len(ks) and self.protected is not None:
+            d = self.model.disc
+            src = np.searchsorted(d.row_ptr, ks, side="right") - 1
+            ks = ks[~(self.protected[src] | self.protected[d.col[ks]])]
         if len(ks):
             self.broken_pairs += kernels.break_bonds(self.model.disc.row_ptr, self.model.disc.col, self.alive, ks)
 

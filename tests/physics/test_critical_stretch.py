@@ -51,3 +51,19 @@ def test_s0_from_G0_uses_the_lps_formula():
     sim = simulation(model, CriticalStretch({}))
     mat, d = model.material, model.disc
     assert sim.criterion.s0 == critical_stretch_lps(mat.E, mat.nu, mat.G0, d.horizon, mat.plane)
+
+
+def test_bonds_of_no_fail_nodes_never_break():
+    from pdfail.solver import Simulation
+
+    model = plate(20, 20)
+    x = model.disc.x[:, 0]
+    protected = x < 0.005
+    sim = Simulation(model, criterion=CriticalStretch({"s0": S0}), dt=0.5 * model.stable_dt(), protected=protected)
+    sim.set_displacement(*affine(model, [[3 * S0, 0], [0, 0]]))
+    assert sim.apply_criterion() > 0
+    from pdfail.discretization import source_nodes
+
+    src = source_nodes(model.disc.row_ptr)
+    touching = protected[src] | protected[model.disc.col]
+    assert sim.alive[touching].all() and not sim.alive[~touching].all()
