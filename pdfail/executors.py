@@ -120,8 +120,7 @@ def plan_run(spec: RunSpec, run_dir: Path, resume: bool) -> tuple[str, dict[str,
 
 
 # ---------------------------------------------------------------- executors
-def _ignore_sigint(threads: int) -> None:
-    os.environ["NUMBA_NUM_THREADS"] = str(threads)  # before numba is imported in this fresh process
+def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
 
 
@@ -137,11 +136,20 @@ class LocalExecutor:
 
     def start(self, tasks: int) -> None:
         self.workers, self.threads = split(available_cores(), self.requested, tasks)
-        self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"), initializer=_ignore_sigint,
-                                        initargs=(self.threads,))
+        self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"), initializer=_ignore_sigint)
 
     def submit(self, spec: RunSpec, run_dir: str, mode: str):
-        return self.pool.submit(execute_run, spec, run_dir, mode, None)
+        # spawned children import numba (via pdfail) before any initializer runs: give them the thread count
+        # in the environment they inherit when submit() spawns them, and set it again inside the task
+        old = os.environ.get("NUMBA_NUM_THREADS")
+        os.environ["NUMBA_NUM_THREADS"] = str(self.threads)
+        try:
+            return self.pool.submit(execute_run, spec, run_dir, mode, self.threads)
+        finally:
+            if old is None:
+                os.environ.pop("NUMBA_NUM_THREADS", None)
+            else:
+                os.environ["NUMBA_NUM_THREADS"] = old
 
     def as_completed(self, futures):
         return as_completed(futures)

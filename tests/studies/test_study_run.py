@@ -44,9 +44,15 @@ def test_summary_columns_and_values(local_study):
     grown = df[(df["label"] == "cs") & (df["m"] == 3)].iloc[0]  # s0 = 0.003 grows a crack in 40 us
     assert np.isfinite(grown["mean_deviation_mm"]) and grown["mean_deviation_mm"] < grown["hausdorff_mm"] + 1e-9
     assert grown["crack_length_mm"] > 0
+    from pdfail.executors import available_cores
+    from pdfail.io import read_json
+
     for rid in df["run_id"]:
         run = out / "runs" / rid
         assert {"result.npz", "path.csv", "manifest.json"} <= {p.name for p in run.iterdir()}
+        man = read_json(run / "manifest.json")
+        assert man["status"] == "ok" and man["run_id"] == rid and man["study"] == "tiny"
+        assert man["threads"] == max(1, available_cores() // 2)  # 2 workers share the cores
 
 
 def test_comparison_and_report(local_study):
