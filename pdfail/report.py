@@ -136,11 +136,17 @@ def _draw_specimen(ax, cfg) -> None:
     ax.set_ylabel("y (mm)")
 
 
+def _bounds_mm(cfg) -> tuple[float, float, float, float]:
+    from .case import make_shape
+
+    return tuple(v * 1e3 for v in make_shape(cfg.body).outline().bounds)
+
+
 def _draw_reference(ax, ref) -> None:
     if ref is None or getattr(ref, "points_mm", None) is None or len(ref.points_mm) == 0:
         return
     p = np.asarray(ref.points_mm, float)
-    ax.plot(p[:, 0], p[:, 1], "k--", lw=1.8, label=f"reference ({ref.kind}: {getattr(ref, 'source', '')})"[:70])
+    ax.plot(p[:, 0], p[:, 1], "k--", lw=1.8, label=f"reference ({ref.kind}: {getattr(ref, 'source', '')}"[:44] + ")")
 
 
 def plot_overlay(study: Study, case: str, pts: pd.DataFrame, out: Path) -> Path:
@@ -159,7 +165,11 @@ def plot_overlay(study: Study, case: str, pts: pd.DataFrame, out: Path) -> Path:
                     label=f"{label} ({r['status'].iloc[0]})" if j == 0 else None)
     h, m = pts["horizon_mm"].iloc[0], pts["m"].iloc[0]
     ax.set_title(f"{case}: crack paths, delta = {h:g} mm, m = {m:g}")
-    ax.legend(loc="best", fontsize=8)
+    x0, y0, x1, y1 = _bounds_mm(sc.cfg)
+    if x1 - x0 >= y1 - y0:  # a wide specimen: legend below it, else beside it
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=7)
+    else:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7)
     fig.tight_layout()
     dest = out / case / "overlay.png"
     _save(fig, dest, study.cfg.outputs.dpi)
