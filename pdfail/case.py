@@ -105,8 +105,7 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
                           volume_correction=dc.volume_correction, cracks=cracks)
     except PdfailError as exc:
         raise err("body" if "no node" in str(exc) else "discretization", str(exc)) from None
-    mc = cfg.material
-    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0, mc.sigma_t, mc.sigma_c)
+    material = cfg.material.to_material()
     model = build_model(disc, material, surface_correction=dc.surface_correction)
 
     sets: dict[str, np.ndarray] = {}

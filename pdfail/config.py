@@ -11,6 +11,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, NonNegativeFloat, PositiveFloat, PositiveInt, ValidationError, model_validator
 
 from .errors import ConfigError
+from .materials import Material
 
 Vec2 = tuple[float, float]
 
@@ -28,6 +29,9 @@ class MaterialCfg(Strict):
     G0: PositiveFloat | None = Field(None, description="mode-I fracture energy, J/m^2")
     sigma_t: PositiveFloat | None = Field(None, description="tensile strength, Pa (default for stress criteria)")
     sigma_c: PositiveFloat | None = Field(None, description="compressive strength, Pa (magnitude)")
+
+    def to_material(self) -> Material:
+        return Material(self.E, self.nu, self.rho, self.plane, self.G0, self.sigma_t, self.sigma_c)
 
 
 # ---------------------------------------------------------------- shapes
@@ -301,14 +305,19 @@ def read_yaml(path: str | Path) -> Any:
         raise ConfigError(f"cannot read: {exc}", file=str(path)) from None
 
 
-def parse_case(data: Any, *, file: str | None = None) -> CaseCfg:
+def validate_mapping(model: type[BaseModel], data: Any, *, file: str | None, what: str) -> Any:
+    """Validate YAML data against a strict model; errors become one-line ConfigErrors naming file and field."""
     if not isinstance(data, dict):
-        raise ConfigError("a case file must be a mapping", file=file)
+        raise ConfigError(f"a {what} must be a mapping", file=file)
     try:
-        return CaseCfg.model_validate(data)
+        return model.model_validate(data)
     except ValidationError as exc:
         field, msg = format_validation_error(exc)
         raise ConfigError(msg, file=file, field=field) from None
+
+
+def parse_case(data: Any, *, file: str | None = None) -> CaseCfg:
+    return validate_mapping(CaseCfg, data, file=file, what="case file")
 
 
 def load_case(path: str | Path) -> CaseCfg:

@@ -29,6 +29,10 @@ def read_result(run_dir: str | Path) -> dict[str, np.ndarray]:
         raise ConfigError(f"cannot read result.npz: {exc}", file=str(p)) from None
 
 
+#: Bump when path extraction or metrics change, so that ``pdfail study --resume`` redoes the analysis.
+ANALYSIS_VERSION = 1
+
+
 def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | None = None,
                 threshold: float = 0.35, *, write_metrics: bool = False) -> tuple[pd.DataFrame, dict]:
     """Extract the crack path of a finished run, write ``path.csv`` and ``tip_history.csv``, return (path, metrics).

@@ -15,9 +15,10 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, ValidationError, model_validator
 
-from .config import CaseCfg, CriterionCfg, format_validation_error, parse_case, read_yaml
+from .config import CaseCfg, CriterionCfg, format_validation_error, parse_case, read_yaml, validate_mapping
 from .errors import ConfigError, PdfailError, UnknownCriterion
 from .io import config_hash
+from .postprocess import ANALYSIS_VERSION
 
 #: Metrics a study can rank criteria by (lower is better; kink angle errors are compared in magnitude).
 RANK_METRICS = ("mean_deviation_mm", "hausdorff_mm", "kink_angle_error_deg")
@@ -315,16 +316,15 @@ def _analysis_hash(reference: Any, threshold: float) -> str:
         pts = getattr(reference, "points_mm", None)
         ref = {"kind": getattr(reference, "kind", None), "kink": getattr(reference, "kink_angle_deg", None),
                "points": None if pts is None else [[float(a) for a in p] for p in pts]}
-    return config_hash({"threshold": threshold, "reference": ref})
+    return config_hash({"threshold": threshold, "reference": ref, "analysis_version": ANALYSIS_VERSION})
 
 
 def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str) -> None:
     """Bind the criterion to the case's constants on a one-bond model: catches missing material strengths."""
     from .criteria import CriterionContext
-    from .materials import Material
 
-    mc, dc = cfg.material, cfg.discretization
-    material = Material(mc.E, mc.nu, mc.rho, mc.plane, mc.G0, mc.sigma_t, mc.sigma_c)
+    dc = cfg.discretization
+    material = cfg.material.to_material()
     try:
         cls(cls.parse_params(params)).bind(CriterionContext(material, dc.horizon, dc.spacing, cfg.thickness,
                                                             dc.influence, 1, 1))
@@ -333,13 +333,7 @@ def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str)
 
 
 def parse_study(data: Any, *, file: str) -> StudyCfg:
-    if not isinstance(data, dict):
-        raise ConfigError("a study file must be a mapping", file=file)
-    try:
-        return StudyCfg.model_validate(data)
-    except ValidationError as exc:
-        fld, msg = format_validation_error(exc)
-        raise ConfigError(msg, file=file, field=fld) from None
+    return validate_mapping(StudyCfg, data, file=file, what="study file")
 
 
 def load_study(path: str | Path) -> Study:
