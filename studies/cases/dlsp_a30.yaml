@@ -13,15 +13,17 @@
 # - sigma_t = 9 MPa for mnsc: K_Ic / sqrt(pi delta) at the paper's best horizon delta = 4 mm (this
 #   project's choice; the paper gives no strength for this plate).
 # - Crack centre shifted 0.1 mm in +x so that no grid node lies exactly on the crack line at any dx.
-# - Loading: the corner fixtures are modelled as two clamped corner triangles (legs 30 mm along each edge;
-#   the fixture size is not in our sources) moved at +-v along the diagonal (v = 0.1 m/s per corner, both
-#   components v/sqrt(2), ramped over 0.5 ms). Quasi-static: mass-proportional damping 2000 1/s (about 10 %
-#   of critical on the first plate mode); the slow pull is ~40 wave transits of the diagonal before the
-#   crack starts.
+# - Loading: the corner fixtures are modelled as two clamped corner triangles (legs 50 mm along each edge
+#   of the plate; the fixture size is not in our sources) moved at +-v along the diagonal (v = 0.1 m/s per
+#   corner, both components v/sqrt(2), ramped over 0.5 ms). Quasi-static: mass-proportional damping 2000 1/s
+#   (about 10 % of critical on the first plate mode); the slow pull is ~40 wave transits of the diagonal
+#   before the crack starts.
 # - Grips: the fixtures are steel and do not fracture, so every bond touching a grip node is unbreakable
-#   (no_fail). Without it the plate tore at the grip edge (30 mm grips); the earlier workaround was 55 mm
-#   grips, which stiffen the corners far beyond the real fixture. Bonds between plate nodes just outside a
-#   grip can still break.
+#   (no_fail; without it mnsc also breaks bonds inside the rigid grip, whose nodal stress is high next to the
+#   grip edge). no_fail does not protect the plate nodes just outside a grip, so the grips stay large: with
+#   30 mm grips + no_fail critical_stretch grows the crack from the tips, but mnsc tears the plate along the
+#   grip edge and no crack leaves the tips by 3 ms (docs/validation.md). Large grips keep the contact stress
+#   below the crack-tip stress for both criteria.
 # - Plane stress, thickness 5 mm.
 # Resolution: coarse default delta = 5 mm, m = 3 (dx = 1.67 mm), ~15 s on 1 thread (docs/validation.md).
 # Publication quality (paper Fig. 8): delta = 4 mm, m = 4 (dx = 1 mm); m-convergence at delta = 5 mm.
@@ -32,8 +34,8 @@ thickness: 0.005
 body: {type: rectangle, min: [-0.075, -0.075], max: [0.075, 0.075]}
 discretization: {horizon: 0.005, m: 3}
 node_sets:
-  grip_ur: {type: polygon, points: [[0.08, 0.08], [0.04, 0.08], [0.08, 0.04]]}
-  grip_ll: {type: polygon, points: [[-0.08, -0.08], [-0.04, -0.08], [-0.08, -0.04]]}
+  grip_ur: {type: polygon, points: [[0.08, 0.08], [0.02, 0.08], [0.08, 0.02]]}
+  grip_ll: {type: polygon, points: [[-0.08, -0.08], [-0.02, -0.08], [-0.08, -0.02]]}
 no_fail: [grip_ur, grip_ll]   # fixtures do not fracture (see above)
 precracks:
   - {start: [-0.021633, 0.005823], end: [0.021833, -0.005823]}   # 2a = 45 mm at -15 deg from +x
