@@ -63,41 +63,50 @@ def dilatation(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, in
         theta[i] = two_f * inv_m[i] * acc
 
 
-@nb.njit(cache=True, inline="always", fastmath=_fm)
-def _shape_and_gradient(kxx, kxy, kyy, hxx, hxy, hyx, hyy, rcond_min):
-    """F - I = H K^-1 from K = sum w xi(x)xi and H = sum w eta(x)xi (paper eqs. 10-11, since Y = xi + eta);
-    ok = False when K is singular or ill-conditioned (eigenvalue ratio < rcond_min)."""
-    tr = kxx + kyy
-    det = kxx * kyy - kxy * kxy
-    disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
-    lmax = 0.5 * tr + disc
-    if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
-        return False, 0.0, 0.0, 0.0, 0.0
-    inv = 1.0 / det
-    gxx = (hxx * kyy - hxy * kxy) * inv
-    gxy = (-hxx * kxy + hxy * kxx) * inv
-    gyx = (hyx * kyy - hyy * kxy) * inv
-    gyy = (-hyx * kxy + hyy * kxx) * inv
-    return True, gxx, gxy, gyx, gyy
+@nb.njit(**_opts)
+def inverse_shape_tensor(row_ptr, sid, alive, s_xi_x, s_xi_y, s_wv, rcond_min, nodes, kinv, valid):
+    """K_i^-1 (stored as xx, xy, yy) of K_i = sum omega xi(x)xi beta V over intact bonds (paper eq. 11) for
+    the listed nodes; valid = 0 where K is singular or ill-conditioned (eigenvalue ratio < rcond_min).
+    K only changes when bonds break, so the solver recomputes it for the nodes that lost a bond."""
+    for t in nb.prange(len(nodes)):
+        i = nodes[t]
+        kxx = 0.0
+        kxy = 0.0
+        kyy = 0.0
+        for k in range(row_ptr[i], row_ptr[i + 1]):
+            s = sid[k]
+            w = alive[k] * s_wv[s]
+            kxx += w * s_xi_x[s] * s_xi_x[s]
+            kxy += w * s_xi_x[s] * s_xi_y[s]
+            kyy += w * s_xi_y[s] * s_xi_y[s]
+        tr = kxx + kyy
+        det = kxx * kyy - kxy * kxy
+        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
+        lmax = 0.5 * tr + disc
+        if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
+            valid[i] = 0
+            kinv[i, 0] = kinv[i, 1] = kinv[i, 2] = 0.0
+        else:
+            valid[i] = 1
+            kinv[i, 0] = kyy / det
+            kinv[i, 1] = -kxy / det
+            kinv[i, 2] = kxx / det
 
 
 @nb.njit(**_opts)
 def dilatation_and_stress(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
-                          C11, C12, G, rcond_min, theta, sxx, syy, sxy, valid):
-    """theta_i fused with the correspondence shape tensor K, deformation gradient F = N K^-1 and the
-    small-strain Hooke stress (paper eqs. 10-13; REFERENCE §3), all over intact bonds.
+                          kinv, valid, C11, C12, G, theta, sxx, syy, sxy):
+    """theta_i fused with the correspondence deformation gradient and the small-strain Hooke stress
+    (paper eqs. 10-13; REFERENCE §3) over intact bonds: since Y = xi + eta, F - I = H K^-1 with
+    H = sum omega eta(x)xi beta V; K^-1 comes from :func:`inverse_shape_tensor`.
 
-    sigma_xx = C11 exx + C12 eyy, sigma_yy = C12 exx + C11 eyy, sigma_xy = 2 G exy. A node whose K has
-    eigenvalue ratio below ``rcond_min`` gets valid = 0 and zero stress.
+    sigma_xx = C11 exx + C12 eyy, sigma_yy = C12 exx + C11 eyy, sigma_xy = 2 G exy; zero where valid = 0.
     """
     S = len(s_len)
     for i in nb.prange(len(theta)):
         uxi, uyi = ux[i], uy[i]
         a, b = row_ptr[i], row_ptr[i + 1]
         acc = 0.0
-        kxx = 0.0
-        kxy = 0.0
-        kyy = 0.0
         hxx = 0.0
         hxy = 0.0
         hyx = 0.0
@@ -117,26 +126,24 @@ def dilatation_and_stress(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv,
             acc += w * L * (math.sqrt(yx * yx + yy * yy) - L)
             wx = w * xx
             wy = w * xy
-            kxx += wx * xx
-            kxy += wx * xy
-            kyy += wy * xy
             hxx += ex * wx
             hxy += ex * wy
             hyx += ey * wx
             hyy += ey * wy
         theta[i] = two_f * inv_m[i] * acc
-        ok, gxx, gxy, gyx, gyy = _shape_and_gradient(kxx, kxy, kyy, hxx, hxy, hyx, hyy, rcond_min)
-        if not ok:
-            valid[i] = 0
+        if not valid[i]:
             sxx[i] = 0.0
             syy[i] = 0.0
             sxy[i] = 0.0
             continue
-        valid[i] = 1
-        exy = 0.5 * (gxy + gyx)
+        kx, kc, ky = kinv[i, 0], kinv[i, 1], kinv[i, 2]
+        gxx = hxx * kx + hxy * kc
+        gxy = hxx * kc + hxy * ky
+        gyx = hyx * kx + hyy * kc
+        gyy = hyx * kc + hyy * ky
         sxx[i] = C11 * gxx + C12 * gyy
         syy[i] = C12 * gxx + C11 * gyy
-        sxy[i] = 2.0 * G * exy
+        sxy[i] = G * (gxy + gyx)
 
 
 @nb.njit(**_opts)

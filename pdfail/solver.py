@@ -46,6 +46,8 @@ class Simulation:
         if "stress" in self.needs:
             self.stress = np.zeros((3, n))
             self.stress_valid = np.ones(n, np.uint8)
+            self._kinv = np.zeros((n, 3))
+            self._update_shape_tensors(np.arange(n))
         else:
             self.stress = self.stress_valid = None
         if "bond_work" in self.needs:
@@ -72,6 +74,12 @@ class Simulation:
         self.u[1][:] = uy
         self._ready = False
 
+    def set_alive(self, alive: np.ndarray) -> None:
+        """Replace the bond flags (tests, restarts); cached shape tensors are rebuilt."""
+        self.alive[:] = alive
+        if self.stress is not None:
+            self._update_shape_tensors(np.arange(self.model.n_nodes))
+
     def set_velocity(self, vx: np.ndarray, vy: np.ndarray) -> None:
         self.v[0][:] = vx
         self.v[1][:] = vy
@@ -84,9 +92,8 @@ class Simulation:
         ux, uy = self.u
         if self.stress is not None:
             kernels.dilatation_and_stress(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
-                                          ux, uy, m.inv_m, m.two_f, m.C11, m.C12, m.material.mu, RCOND_MIN,
-                                          self.theta, self.stress[0], self.stress[1], self.stress[2],
-                                          self.stress_valid)
+                                          ux, uy, m.inv_m, m.two_f, self._kinv, self.stress_valid, m.C11, m.C12,
+                                          m.material.mu, self.theta, self.stress[0], self.stress[1], self.stress[2])
         else:
             kernels.dilatation(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy,
                                m.inv_m, m.two_f, self.theta)
@@ -154,7 +161,16 @@ class Simulation:
             src = np.searchsorted(d.row_ptr, ks, side="right") - 1
             ks = ks[~(self.protected[src] | self.protected[d.col[ks]])]
         if len(ks):
-            self.broken_pairs += kernels.break_bonds(self.model.disc.row_ptr, self.model.disc.col, self.alive, ks)
+            d = self.model.disc
+            self.broken_pairs += kernels.break_bonds(d.row_ptr, d.col, self.alive, ks)
+            if self.stress is not None:  # K changes only at the two ends of a broken bond
+                src = np.searchsorted(d.row_ptr, ks, side="right") - 1
+                self._update_shape_tensors(np.unique(np.concatenate([src, d.col[ks]])))
+
+    def _update_shape_tensors(self, nodes: np.ndarray) -> None:
+        d = self.model.disc
+        kernels.inverse_shape_tensor(d.row_ptr, d.sid, self.alive, d.stencil.xi_x, d.stencil.xi_y, self.model.s_wv,
+                                     RCOND_MIN, np.asarray(nodes, np.int64), self._kinv, self.stress_valid)
 
     def check_stable(self) -> None:
         u = self.u

@@ -19,7 +19,7 @@ def evaluate(model, crit, ux, uy, alive=None):
     """(sim, mask or None) for the displacement (ux, uy)."""
     sim = simulation(model, crit)
     if alive is not None:
-        sim.alive[:] = alive
+        sim.set_alive(alive)
     sim.set_displacement(ux, uy)
     sim.compute_forces()
     return sim, crit.propose(sim.fields())

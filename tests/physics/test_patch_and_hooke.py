@@ -59,3 +59,21 @@ def test_shear_stress_convention_is_two_mu_eps_xy():
     sim.compute_forces()
     assert np.allclose(sim.stress[2], PMMA.mu * gamma, rtol=1e-9)
     assert np.abs(sim.stress[:2]).max() < 1e-9 * PMMA.mu * gamma
+
+
+def test_cached_shape_tensors_follow_broken_bonds():
+    """Stress after bonds break (cached K^-1 updated at both ends) equals a fresh evaluation."""
+    from pdfail_plugins.critical_stretch import CriticalStretch
+
+    model = plate(30, 30, cracks=[Segment(0.008, 0.015, 0.022, 0.015)])
+    sim = simulation(model, CriticalStretch({"s0": 1e-3}), extra_fields=frozenset({"stress"}))
+    ux, uy = affine(model, [[2e-4, 1e-4], [0, 1.5e-3]])
+    sim.set_displacement(ux, uy)
+    assert sim.apply_criterion() > 0
+    sim.compute_forces()
+    fresh = simulation(model, extra_fields=frozenset({"stress"}))
+    fresh.set_alive(sim.alive)
+    fresh.set_displacement(ux, uy)
+    fresh.compute_forces()
+    assert np.array_equal(sim.stress_valid, fresh.stress_valid)
+    assert np.allclose(sim.stress, fresh.stress, rtol=0, atol=1e-9 * np.abs(fresh.stress).max())
