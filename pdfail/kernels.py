@@ -201,12 +201,15 @@ def force_state_coefficients(theta, inv_m, A, B, p, q):
 @nb.njit(cache=True, inline="always", fastmath=_fm)
 def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
                 want_stretch, stretch):
-    yx, yy, l, e = _extension(s, j, uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+    yx = s_xi_x[s] + (ux[j] - uxi)
+    yy = s_xi_y[s] + (uy[j] - uyi)
+    r2 = yx * yx + yy * yy
+    inv_l = 1.0 / math.sqrt(r2)  # one reciprocal square root gives both |Y| and M = Y/|Y|
     L = s_len[s]
-    T = alive[k] * s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e)
+    e = r2 * inv_l - L
+    T = alive[k] * s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e) * inv_l
     if use_scf:
         T *= scf[k]
-    T /= l
     if want_stretch:
         stretch[k] = alive[k] * (e / L)
     return T * yx, T * yy
