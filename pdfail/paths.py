@@ -1,7 +1,8 @@
 """Crack paths from a nodal damage field: threshold, thin to a centre line, split into branches.
 
 Nodes with damage phi >= threshold (pre-crack damage excluded) are rasterised on the node grid, thinned
-with scikit-image's ``skeletonize`` (Zhang & Suen 1984 in 2D), and the skeleton is read as an
+with scikit-image's ``thin`` (Guo & Hall 1989; unlike ``skeletonize``, Zhang & Suen 1984, it keeps the
+ends of two-node-wide diagonal bands), and the skeleton is read as an
 8-connected graph. Every skeleton pixel is given to its geodesically nearest crack tip (multi-source
 Dijkstra, scipy.sparse.csgraph); per tip, the longest geodesic from the tip is branch 0, every other leaf
 of the shortest-path tree hangs a side branch off the part already drawn (branching cracks). Branches are
@@ -18,7 +19,7 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import LineString, Point
-from skimage.morphology import skeletonize
+from skimage.morphology import thin
 
 from .config import CaseCfg
 from .errors import ConfigError
@@ -87,7 +88,10 @@ def _skeleton_graph(x, mask, dx, closing: bool):
         from scipy.ndimage import binary_closing
 
         img = binary_closing(img, structure=np.ones((3, 3), bool)) | img
-    sk = skeletonize(img)
+    # Guo-Hall thinning, not skeletonize (Zhang-Suen): Zhang-Suen eats a two-node-wide diagonal band from its
+    # ends (a 45 deg band loses about half its length, a short one all but one pixel), which pulled the centre
+    # line of the pmma_beam_e01 mnsc crack 4.3 dx from the notch tip, beyond the attach radius (empty path).
+    sk = thin(img)
     pi, pj = np.nonzero(sk)
     pts = origin + (np.column_stack([pi, pj]) - 1) * dx
     index = -np.ones(sk.shape, np.int64)

@@ -100,3 +100,24 @@ def test_write_path_csv_roundtrip(tmp_path):
     assert list(back.columns) == ["branch", "x_mm", "y_mm"]
     assert np.allclose(back[["x_mm", "y_mm"]].to_numpy(), df[["x_mm", "y_mm"]].to_numpy())
     assert not list(tmp_path.glob(".*tmp"))  # atomic write leaves no temporary file
+
+
+def test_two_node_wide_diagonal_band_from_a_notch_tip_is_found():
+    # pmma_beam_e01 / mnsc regression: a 45 deg crack whose band above threshold is a two-node-wide staircase.
+    # Zhang-Suen skeletonize eroded such a band from its ends (here to a single pixel 15 dx from the tip), so
+    # the centre line missed the 4 dx attach radius and the path came out empty.
+    x = grid(60, 60)
+    tip = (0.0305, 0.02)  # on a node column: the pre-crack nodes below the tip are excluded
+    pre, grown = [(0.0305, 0.0), tip], [tip, (0.0305 + 0.03 / np.sqrt(2), 0.02 + 0.03 / np.sqrt(2))]
+    init = band(x, [pre])
+    phi = np.maximum(init, band(x, [grown]))
+    mask = (phi >= 0.35) & ~(init >= 0.35)
+    assert mask.sum() >= 40  # the damaged band is there (two nodes per diagonal step)
+    df = extract_path(x, phi, DX, [tip], initial_damage=init)
+    br = branches(df)
+    assert len(br) == 1
+    assert tuple(br[0][0]) == pytest.approx((30.5, 20.0))
+    assert hausdorff_m(df, [grown]) <= 1.5 * DX
+    assert np.hypot(*(br[0][-1] - np.array(grown[1]) * 1e3)) <= 2.0  # the whole crack, not a stub
+    d = br[0][-1] - br[0][0]
+    assert np.degrees(np.arctan2(d[1], d[0])) == pytest.approx(45.0, abs=5.0)
