@@ -154,6 +154,26 @@ def tip_history(x, snap_time, snap_damage, dx, tips, threshold=0.35, window: int
     return pd.DataFrame(rows, columns=["time_s", "tip", "advance_mm", "speed_m_s"])
 
 
+def history_on_path(history: pd.DataFrame, path_df: pd.DataFrame, tips_mm) -> pd.DataFrame:
+    """The tip history restricted to what the final path shows: a tip without a branch in ``path_df`` has
+    advance 0 and no speed (NaN) in every snapshot, so it yields neither an initiation time nor a tip speed.
+
+    The history is the advance along the path extracted from each snapshot, made monotone; when the final
+    extraction finds nothing at a tip, growth picked up from earlier snapshots is not the reported crack.
+    """
+    if history is None or not len(history):
+        return history
+    groups = group_by_tip(path_df, tips_mm)
+    lost = [i for i, g in enumerate(groups) if not g]
+    if not lost:
+        return history
+    out = history.copy()
+    sel = out["tip"].isin(lost)
+    out.loc[sel, "advance_mm"] = 0.0
+    out.loc[sel, "speed_m_s"] = NAN
+    return out
+
+
 def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips_mm, dx_mm: float,
                  snap_time=None, snap_damage=None, x=None, rayleigh_speed=None, threshold: float = 0.35,
                  kink_fit_dx: float = 6.0, history: pd.DataFrame | None = None) -> dict:
@@ -192,8 +212,8 @@ def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips
         grown = history[history["advance_mm"] >= 2.0 * dx_mm]
         if len(grown):
             out["initiation_time_s"] = float(grown["time_s"].min())
-        vmax = float(history["speed_m_s"].max())
+        vmax = float(history["speed_m_s"].max())  # NaN when no tip has a speed
         out["max_tip_speed_m_s"] = vmax
-        if rayleigh_speed:
+        if rayleigh_speed and math.isfinite(vmax):
             out["max_tip_speed_over_cR"] = vmax / float(rayleigh_speed)
     return out

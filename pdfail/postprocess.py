@@ -13,7 +13,7 @@ from .config import CaseCfg
 from .errors import ConfigError
 from .io import write_json, write_text
 from .materials import rayleigh_wave_speed
-from .metrics import path_metrics, tip_history
+from .metrics import history_on_path, path_metrics, tip_history
 from .paths import check_threshold, crack_tips, extract_path, write_path_csv
 from .reference import ReferencePath
 
@@ -37,7 +37,8 @@ def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | No
                 threshold: float = 0.35, *, write_metrics: bool = False) -> tuple[pd.DataFrame, dict]:
     """Extract the crack path of a finished run, write ``path.csv`` and ``tip_history.csv``, return (path, metrics).
 
-    Pre-crack damage (nodes already at or above the threshold in the t = 0 snapshot) is not growth.
+    Pre-crack damage (nodes already at or above the threshold in the t = 0 snapshot) is not growth. The tip
+    history of a tip without a branch in the final path reports no advance and no speed.
     """
     threshold = check_threshold(threshold)
     run_dir = Path(run_dir)
@@ -56,6 +57,8 @@ def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | No
     hist = None
     if snaps is not None and len(snaps) > 1 and tips:
         hist = tip_history(x, r["snap_time"], snaps, dx, tips, threshold)
+        # a tip with no branch in path.csv has no growth, speed or initiation time in the history either
+        hist = history_on_path(hist, path, np.asarray(tips) * 1e3)
         write_text(run_dir / "tip_history.csv", hist.to_csv(index=False, float_format="%.6g"))
     m = cfg.material
     cR = rayleigh_wave_speed(m.E, m.nu, m.rho, m.plane)

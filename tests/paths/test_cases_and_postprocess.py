@@ -64,3 +64,38 @@ def test_analyse_run_on_a_synthetic_result(tmp_path):
     assert m["crack_length_mm"] == pytest.approx(120.0, rel=0.1)  # two 60 mm wings (+ short spurs)
     assert m["initiation_time_s"] == pytest.approx(5e-6, abs=6e-6)
     assert m["max_tip_speed_over_cR"] < 1.0  # 6 mm / 5 us = 1200 m/s < c_R(steel) ~ 2800 m/s
+
+
+def test_tip_lost_in_the_final_path_reports_no_speed_or_initiation(tmp_path):
+    # The lower wing grows in every snapshot, but in the last one its band starts 8 mm from the tip (beyond
+    # the attach radius), so path.csv has no branch there: its history must not report growth or a speed.
+    cfg = load_case(CASES / "kalthoff_winkler.yaml")
+    dx = 1e-3
+    g = (np.arange(100) + 0.5) * dx
+    h = -0.1 + (np.arange(200) + 0.5) * dx
+    X, Y = np.meshgrid(g, h)
+    x = np.column_stack([X.ravel(), Y.ravel()])
+    notches = [[(0.0, 0.025), (0.05, 0.025)], [(0.0, -0.025), (0.05, -0.025)]]
+    up, down = [(0.05, 0.025), (0.05, 0.085)], [(0.05, -0.025), (0.05, -0.085)]
+    snaps = [band(x, notches)]
+    for f in np.linspace(0.1, 1.0, 10):
+        cut = lambda l, s=0.0: [tuple(np.add(l[0], s * np.subtract(l[1], l[0]))),
+                                tuple(np.add(l[0], f * np.subtract(l[1], l[0])))]
+        snaps.append(band(x, notches + [cut(up), cut(down, 8 / 60 if f == 1.0 else 0.0)]))
+    t = np.arange(11) * 5e-6
+    np.savez(tmp_path / "result.npz", x=x, damage=snaps[-1], snap_time=t, snap_damage=np.array(snaps, np.float32))
+    path, m = analyse_run(tmp_path, cfg)
+    assert len(path) and (path.groupby("branch").first()["y_mm"] == 25.0).all()  # only the upper tip
+    hist = pd.read_csv(tmp_path / "tip_history.csv")
+    lower = hist[hist["tip"] == 1]
+    assert (lower["advance_mm"] == 0).all() and lower["speed_m_s"].isna().all()
+    assert hist[hist["tip"] == 0]["speed_m_s"].max() > 0
+    assert m["initiation_time_s"] == pytest.approx(5e-6, abs=6e-6)  # from the upper tip
+
+    # neither tip in the final path: no initiation time, no speed
+    snaps[-1] = band(x, notches + [[(0.05, 0.035), (0.05, 0.085)], [(0.05, -0.035), (0.05, -0.085)]])
+    np.savez(tmp_path / "result.npz", x=x, damage=snaps[-1], snap_time=t, snap_damage=np.array(snaps, np.float32))
+    path, m = analyse_run(tmp_path, cfg)
+    assert path.empty and m["crack_length_mm"] == 0.0
+    for k in ("initiation_time_s", "max_tip_speed_m_s", "max_tip_speed_over_cR"):
+        assert np.isnan(m[k]), k
