@@ -300,6 +300,29 @@ def damage(row_ptr, sid, alive, s_beta, phi):
         phi[i] = 1.0 - ok / tot if tot > 0.0 else 0.0
 
 
+@nb.njit(parallel=True, cache=True)
+def true_indices(mask, chunks):
+    """np.flatnonzero(mask) in two parallel passes over ``chunks`` blocks (count, then fill in order)."""
+    n = len(mask)
+    size = (n + chunks - 1) // chunks
+    counts = np.zeros(chunks + 1, np.int64)
+    for c in nb.prange(chunks):
+        t = 0
+        for k in range(c * size, min(n, (c + 1) * size)):
+            if mask[k]:
+                t += 1
+        counts[c + 1] = t
+    offs = np.cumsum(counts)
+    out = np.empty(offs[-1], np.int64)
+    for c in nb.prange(chunks):
+        t = offs[c]
+        for k in range(c * size, min(n, (c + 1) * size)):
+            if mask[k]:
+                out[t] = k
+                t += 1
+    return out
+
+
 @nb.njit(cache=True)
 def break_bonds(row_ptr, col, alive, bonds):
     """Set alive = 0 on ``bonds`` and on their reverse bonds (rows are sorted, so binary search). Returns

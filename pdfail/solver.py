@@ -155,7 +155,7 @@ class Simulation:
         if mask.dtype != np.bool_ or mask.shape != self.alive.shape:
             raise PdfailError(f"criterion {self.criterion.name!r} returned a mask of dtype {mask.dtype} and shape "
                               f"{mask.shape}; expected bool of shape {self.alive.shape}")
-        ks = np.flatnonzero(mask)
+        ks = kernels.true_indices(mask, 64)
         if len(ks) and self.protected is not None:
             d = self.model.disc
             src = np.searchsorted(d.row_ptr, ks, side="right") - 1

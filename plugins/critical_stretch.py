@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numba as nb
 import numpy as np
 from pydantic import BaseModel, ConfigDict, PositiveFloat
 
@@ -22,6 +23,19 @@ class CriticalStretchParams(BaseModel):
     G0: PositiveFloat | None = None
     formula: Literal["lps", "bond_based"] = "lps"
     tension_only: bool = True
+
+
+@nb.njit(parallel=True, cache=True)
+def _over(stretch, s0, tension_only, mask):
+    """mask[k] = s > s0 (or |s| > s0); one parallel pass, returns the count (paper eq. 6)."""
+    count = 0
+    for k in nb.prange(len(stretch)):
+        s = stretch[k]
+        hit = s > s0 if tension_only else abs(s) > s0
+        mask[k] = hit
+        if hit:
+            count += 1
+    return count
 
 
 class CriticalStretch(FailureCriterion):
@@ -49,12 +63,9 @@ class CriticalStretch(FailureCriterion):
         self._mask = np.zeros(context.n_bonds, bool)
 
     def propose(self, fields):
-        s = fields.stretch
-        if self.params.tension_only:
-            np.greater(s, self.s0, out=self._mask)
-        else:
-            np.greater(np.abs(s), self.s0, out=self._mask)
-        return self._mask if self._mask.any() else None
+        # broken bonds carry stretch 0, so they are never proposed again
+        n = _over(fields.stretch, np.float32(self.s0), self.params.tension_only, self._mask)
+        return self._mask if n else None
 
     def describe(self):
         return {**self.params.model_dump(), "s0_resolved": getattr(self, "s0", None)}
