@@ -1,14 +1,12 @@
 """Tiny study fixtures: a 900-node inclined-crack plate, run once per session and shared by the tests."""
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
 import pytest
 import yaml
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 CASE = {
     "name": "tiny_plate",
