@@ -36,7 +36,8 @@ def test_scb_tip_is_where_the_paper_puts_it():
     assert tip == pytest.approx((0.0075, 0.01299), abs=1e-5)
 
 
-def test_analyse_run_on_a_synthetic_result(tmp_path):
+def kalthoff_grid():
+    """The Kalthoff-Winkler case, a 1 mm grid over its frame (x 0..100 mm, y -100..100 mm) and its two notches."""
     cfg = load_case(CASES / "kalthoff_winkler.yaml")
     dx = 1e-3
     g = (np.arange(100) + 0.5) * dx
@@ -44,6 +45,11 @@ def test_analyse_run_on_a_synthetic_result(tmp_path):
     X, Y = np.meshgrid(g, h)
     x = np.column_stack([X.ravel(), Y.ravel()])
     notches = [[(0.0, 0.025), (0.05, 0.025)], [(0.0, -0.025), (0.05, -0.025)]]
+    return cfg, x, notches
+
+
+def test_analyse_run_on_a_synthetic_result(tmp_path):
+    cfg, x, notches = kalthoff_grid()
     a = np.radians(70)
     up = [(0.05, 0.025), (0.05 + 0.06 * np.cos(a), 0.025 + 0.06 * np.sin(a))]
     down = [(0.05, -0.025), (0.05 + 0.06 * np.cos(a), -0.025 - 0.06 * np.sin(a))]
@@ -69,13 +75,7 @@ def test_analyse_run_on_a_synthetic_result(tmp_path):
 def test_tip_lost_in_the_final_path_reports_no_speed_or_initiation(tmp_path):
     # The lower wing grows in every snapshot, but in the last one its band starts 8 mm from the tip (beyond
     # the attach radius), so path.csv has no branch there: its history must not report growth or a speed.
-    cfg = load_case(CASES / "kalthoff_winkler.yaml")
-    dx = 1e-3
-    g = (np.arange(100) + 0.5) * dx
-    h = -0.1 + (np.arange(200) + 0.5) * dx
-    X, Y = np.meshgrid(g, h)
-    x = np.column_stack([X.ravel(), Y.ravel()])
-    notches = [[(0.0, 0.025), (0.05, 0.025)], [(0.0, -0.025), (0.05, -0.025)]]
+    cfg, x, notches = kalthoff_grid()
     up, down = [(0.05, 0.025), (0.05, 0.085)], [(0.05, -0.025), (0.05, -0.085)]
     snaps = [band(x, notches)]
     for f in np.linspace(0.1, 1.0, 10):
