@@ -68,7 +68,6 @@ def estimate_bytes(nodes: int, m: float, criterion: str) -> int:
 
 def standard_plate(nodes: int, m: float, criterion: str | None, params: dict[str, Any] | None):
     """Build the standard plate simulation (pdfail objects only, no case file)."""
-    from .criteria import CriterionContext  # noqa: F401  (bind happens in Simulation)
     from .discretization import discretize
     from .geometry import Rectangle, Segment
     from .loads import Constraint, Loading

@@ -62,16 +62,18 @@ class Loading:
         self.bx = np.zeros(n)
         self.by = np.zeros(n)
         self._static = all(ld.fn.kind == "constant" for ld in loads)
+        self._assembled = False
         self.update_loads(0.0)
 
     def update_loads(self, t: float) -> None:
-        if self._static and getattr(self, "_done", False):
+        """b(t) on every loaded node; constant loads are assembled once."""
+        if self._static and self._assembled:
             return
         self.bx[:] = 0.0
         self.by[:] = 0.0
         for ld in self.loads:
             (self.bx, self.by)[ld.component][ld.nodes] += ld.value * ld.fn(t)
-        self._done = True
+        self._assembled = True
 
     def before_drift(self, t: float, dt: float, u, v, a) -> None:
         """Set v so that the drift u += dt v lands exactly on the prescribed motion at t + dt."""
