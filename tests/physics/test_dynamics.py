@@ -58,9 +58,10 @@ def test_surface_correction_removes_the_stiff_surface_of_a_narrow_strip():
     assert corrected < 0.5 * raw
 
 
-def energy_error(dt_factor: float, steps: int) -> float:
+def energy_error(dt_factor: float, steps: int, surface_correction: bool = False) -> float:
     """Largest |E(t)/E0 - 1| of a free plate released from a uniform 1e-4 stretch (a breathing vibration)."""
-    model = plate(30, 20, m=3.0)
+    disc = discretize(Rectangle(0.0, 0.0, 0.03, 0.02), 1e-3, 3e-3, 5e-3)
+    model = build_model(disc, PMMA, surface_correction=surface_correction)
     x = model.disc.x[:, 0]
     sim = Simulation(model, dt=dt_factor * model.stable_dt())
     sim.set_displacement(1e-4 * (x - x.mean()), np.zeros(model.n_nodes))
@@ -82,3 +83,10 @@ def test_energy_error_is_second_order_in_dt():
     """Velocity-Verlet's energy error scales as dt^2: halving dt divides it by about 4."""
     ratio = energy_error(0.5, 2000) / energy_error(0.25, 4000)
     assert 3.0 < ratio < 5.5, ratio
+
+
+def test_surface_corrected_forces_do_not_conserve_energy():
+    """Documents a limitation (README, Model): the energy-method factor G_ij scales pair forces that then no
+    longer derive from the LPS potential, so the same vibration loses its energy balance."""
+    plain, corrected = energy_error(0.5, 2000), energy_error(0.5, 2000, surface_correction=True)
+    assert plain < 0.005 and corrected > 0.01, (plain, corrected)
