@@ -5,7 +5,8 @@ Definitions (all lengths in mm, angles in degrees counter-clockwise from +x in t
 * mean deviation: symmetric mean distance, (mean_{p in A} d(p, B) + mean_{q in B} d(q, A)) / 2, with
   A, B sampled uniformly in arc length (step dx/4); two parallel lines d apart give d.
 * Hausdorff distance: max of the two directed maxima over the same samples (shapely distances).
-* kink angle: direction of the total-least-squares line through the tip's branch 0 between 2 dx and
+* kink angle: direction of the total-least-squares line through the tip's branch 0 (its main crack: the route
+  with the longest part off the bridges to other tips, pdfail.paths) between 2 dx and
   (2 + ``kink_fit_dx``) dx of arc length from the tip (default 6 dx of growth; the first 2 dx bend
   around the excluded pre-crack nodes), oriented away from the tip; the error is wrapped into (-180, 180]. A one-node jog of the centre line limits it to about atan(1/6) = 9 deg on coarse grids.
 * path-length ratio: simulated length (the tip's branches) / reference length.

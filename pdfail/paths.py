@@ -4,9 +4,19 @@ Nodes with damage phi >= threshold (pre-crack damage excluded) are rasterised on
 with scikit-image's ``thin`` (Guo & Hall 1989; unlike ``skeletonize``, Zhang & Suen 1984, it keeps the
 ends of two-node-wide diagonal bands), and the skeleton is read as an
 8-connected graph. Every skeleton pixel is given to its geodesically nearest crack tip (multi-source
-Dijkstra, scipy.sparse.csgraph); per tip, the longest geodesic from the tip is branch 0, every other leaf
-of the shortest-path tree hangs a side branch off the part already drawn (branching cracks). Branches are
-ordered from the tip (or the junction) outward. Units: metres in, millimetres out (path.csv).
+Dijkstra, scipy.sparse.csgraph), so a tip's region ends half-way along any skeleton path to another tip.
+
+Branch 0 of a tip (its main crack, on which the kink angle is measured) is the route of its shortest-path
+tree with the longest part *off the bridges*; ties go to the longer route. A bridge is the geodesic skeleton
+path between two tips (its half in this tip's region): a crack that links two notch tips, e.g. the
+damage band through the impact zone between the two notches of the Kalthoff-Winkler plate. It is shared by
+two crack systems and is neither tip's growth away from the notch, so a route only earns length for branch 0
+where it has left every bridge; a crack that leaves the tip next to the bridge keeps its full length, one
+that runs down the bridge and turns off far from the tip only the part after the turn. Without a bridge
+(one tip, or tips whose skeletons are not connected) this is the longest geodesic from the tip. Every other
+leaf of the tree hangs a side branch off the part already drawn (branching cracks; the bridge half is one of
+them), longest first. Branches are ordered from the tip (or the junction) outward. Units: metres in,
+millimetres out (path.csv).
 """
 from __future__ import annotations
 
@@ -112,13 +122,51 @@ def _skeleton_graph(x, mask, dx, closing: bool):
     return pts, g
 
 
-def _tree_branches(dist, pred, nodes, start, min_len):
-    """Split the shortest-path tree over ``nodes`` (rooted at ``start``) into branches, longest first."""
+def _bridge_nodes(g, dist, pred, src) -> np.ndarray:
+    """Mask of the skeleton nodes on a bridge: per pair of touching tip regions, the tree paths from the
+    cheapest crossing edge (u, v) (minimum dist[u] + w + dist[v], the geodesic between the two tips) back to
+    both tips' start nodes."""
+    on = np.zeros(len(dist), bool)
+    c = g.tocoo()
+    ok = np.isfinite(dist[c.row]) & np.isfinite(dist[c.col]) & (src[c.row] != src[c.col]) & (src[c.row] >= 0)
+    if not ok.any():
+        return on
+    u, v, w = c.row[ok], c.col[ok], c.data[ok]
+    cost = dist[u] + w + dist[v]
+    best: dict[tuple[int, int], int] = {}
+    for k in np.argsort(cost, kind="stable"):
+        key = (min(src[u[k]], src[v[k]]), max(src[u[k]], src[v[k]]))
+        best.setdefault(key, k)
+    for k in best.values():
+        for n in (u[k], v[k]):
+            while n >= 0 and not on[n]:
+                on[n] = True
+                n = pred[n]
+    return on
+
+
+def _tree_branches(dist, pred, nodes, start, min_len, bridge=None):
+    """Split the shortest-path tree over ``nodes`` (rooted at ``start``) into branches: first the route with
+    the longest part off ``bridge`` (bool mask; ties: the longer route; only routes whose off-bridge part is at
+    least ``min_len``, else the longest route), then the other leaves, longest first."""
     is_parent = np.zeros(len(dist), bool)
     p = pred[nodes]
     is_parent[p[p >= 0]] = True
     leaves = [k for k in nodes if not is_parent[k] and k != start]
     leaves.sort(key=lambda k: -dist[k])
+    if bridge is not None and bridge[nodes].any() and leaves:
+        def off_bridge(k):  # length after the route's last bridge node (the start counts as one)
+            n = k
+            while n != start and not bridge[n] and pred[n] >= 0:
+                n = pred[n]
+            return dist[k] - dist[n]
+
+        off = {k: off_bridge(k) for k in leaves}
+        grown = [k for k in leaves if off[k] >= min_len]  # a skeleton spur at the tip is not the main crack
+        if grown:
+            main = max(grown, key=lambda k: (off[k], dist[k]))
+            leaves.remove(main)
+            leaves.insert(0, main)
     claimed = {start}
     out = []
     for leaf in leaves:
@@ -144,9 +192,10 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     x (n,2) m on the uniform node grid of spacing dx; tips [(x, y)] m. Pre-crack damage is left out by
     ``exclude`` (bool mask of nodes) and/or ``initial_damage`` (nodes already >= threshold at t = 0).
     Only skeleton parts within ``attach_radius`` (default 4 dx) of a tip are kept; branches shorter than
-    ``min_branch`` (default 3 dx) are skeleton spurs and dropped (the first one of a tip is always kept); ``closing`` (3x3 binary closing before
+    ``min_branch`` (default 3 dx) are skeleton spurs and dropped (branch 0 of a tip is always kept); ``closing`` (3x3 binary closing before
     thinning) bridges one-node gaps in patchy fields but moves junctions outward. Branch numbers run over all tips, in the
-    order of ``tips``; branch 0 of each tip starts at the tip itself.
+    order of ``tips``; branch 0 of each tip starts at the tip itself and is its main crack: the route with the
+    longest part off the bridges to other tips (module doc), i.e. the longest route when there is no bridge.
     """
     threshold = check_threshold(threshold)
     x = np.asarray(x, float)
@@ -175,13 +224,14 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     if not valid:
         return empty
     dist, pred, src = dijkstra(g, indices=sorted(set(valid)), min_only=True, return_predecessors=True)
+    bridge = _bridge_nodes(g, dist, pred, src) if len(valid) > 1 else None
     rows = []
     branch = 0
     for t, s in zip(tips, starts):
         if s < 0:
             continue
         nodes = np.flatnonzero((src == s) & np.isfinite(dist))
-        for bi, walk in enumerate(_tree_branches(dist, pred, nodes, s, min_len)):
+        for bi, walk in enumerate(_tree_branches(dist, pred, nodes, s, min_len, bridge)):
             xy = pts[walk]
             if bi == 0:
                 xy = np.vstack([t, xy])
