@@ -30,7 +30,7 @@ def read_result(run_dir: str | Path) -> dict[str, np.ndarray]:
 
 
 #: Bump when path extraction or metrics change, so that ``pdfail study --resume`` redoes the analysis.
-ANALYSIS_VERSION = 2
+ANALYSIS_VERSION = 3  # 3: branch 0 is the route longest off the bridges between tips (paths.py)
 
 
 def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | None = None,

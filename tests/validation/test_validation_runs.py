@@ -24,10 +24,9 @@ def run(name, tmp_path, criterion=None, ref=None):
     return analyse_run(tmp_path / name, cfg, reference)
 
 
-# measured (docs/validation.md, analysis 30a854f on the recorded coarse run): kink error -115.8 deg (kink -45.8):
-# Guo-Hall thinning makes the crack from the upper tip down towards the lower notch branch 0 of that tip, and the
-# kink is fitted on branch 0; the top-edge crack (72.3 deg under the old thinning) is now a side branch
-@pytest.mark.xfail(strict=True, reason="analysis 30a854f: branch 0 of the upper tip is not the top-edge crack")
+# measured (docs/validation.md, ANALYSIS_VERSION 3 on the recorded coarse run): kink 69.2 deg (error -0.8); under
+# analysis 30a854f the longest route from the upper tip ran down the bridge between the notches (-45.8 deg), now
+# branch 0 is the route longest off that bridge, the crack to the top edge
 def test_kalthoff_winkler_angle_70_pm_5(tmp_path):
     _, m = run("kalthoff_winkler", tmp_path, ref="kalthoff_winkler_70")
     assert abs(m["kink_angle_error_deg"]) <= 5.0
