@@ -63,6 +63,19 @@ def dilatation(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, in
         theta[i] = two_f * inv_m[i] * acc
 
 
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _inverse_shape(kxx, kxy, kyy, rcond_min):
+    """(ok, K^-1 xx, xy, yy) of the symmetric 2x2 shape tensor K (paper eq. 11); ok = False (and zeros)
+    when K is singular or ill-conditioned: eigenvalue ratio below rcond_min (REFERENCE §3)."""
+    tr = kxx + kyy
+    det = kxx * kyy - kxy * kxy
+    disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
+    lmax = 0.5 * tr + disc
+    if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
+        return False, 0.0, 0.0, 0.0
+    return True, kyy / det, -kxy / det, kxx / det
+
+
 @nb.njit(**_opts)
 def inverse_shape_tensor(row_ptr, sid, alive, s_xi_x, s_xi_y, s_wv, rcond_min, nodes, kinv, valid):
     """K_i^-1 (stored as xx, xy, yy) of K_i = sum omega xi(x)xi beta V over intact bonds (paper eq. 11) for
@@ -79,18 +92,8 @@ def inverse_shape_tensor(row_ptr, sid, alive, s_xi_x, s_xi_y, s_wv, rcond_min, n
             kxx += w * s_xi_x[s] * s_xi_x[s]
             kxy += w * s_xi_x[s] * s_xi_y[s]
             kyy += w * s_xi_y[s] * s_xi_y[s]
-        tr = kxx + kyy
-        det = kxx * kyy - kxy * kxy
-        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
-        lmax = 0.5 * tr + disc
-        if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
-            valid[i] = 0
-            kinv[i, 0] = kinv[i, 1] = kinv[i, 2] = 0.0
-        else:
-            valid[i] = 1
-            kinv[i, 0] = kyy / det
-            kinv[i, 1] = -kxy / det
-            kinv[i, 2] = kxx / det
+        ok, kinv[i, 0], kinv[i, 1], kinv[i, 2] = _inverse_shape(kxx, kxy, kyy, rcond_min)
+        valid[i] = 1 if ok else 0
 
 
 @nb.njit(**_opts)
@@ -173,20 +176,16 @@ def deformation_gradient(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_wv, ux, uy,
                 nxy += w * yx * xy
                 nyx += w * yy * xx
                 nyy += w * yy * xy
-        tr = kxx + kyy
-        det = kxx * kyy - kxy * kxy
-        disc = math.sqrt(max(0.25 * tr * tr - det, 0.0))
-        lmax = 0.5 * tr + disc
-        if lmax <= 0.0 or 0.5 * tr - disc < rcond_min * lmax:
+        ok, ixx, ixy, iyy = _inverse_shape(kxx, kxy, kyy, rcond_min)
+        if not ok:
             valid[i] = 0
             F[i, 0] = F[i, 1] = F[i, 2] = F[i, 3] = np.nan
             continue
         valid[i] = 1
-        inv = 1.0 / det
-        F[i, 0] = (nxx * kyy - nxy * kxy) * inv
-        F[i, 1] = (-nxx * kxy + nxy * kxx) * inv
-        F[i, 2] = (nyx * kyy - nyy * kxy) * inv
-        F[i, 3] = (-nyx * kxy + nyy * kxx) * inv
+        F[i, 0] = nxx * ixx + nxy * ixy
+        F[i, 1] = nxx * ixy + nxy * iyy
+        F[i, 2] = nyx * ixx + nyy * ixy
+        F[i, 3] = nyx * ixy + nyy * iyy
 
 
 @nb.njit(**_opts)
