@@ -43,10 +43,11 @@ def _extension(s, j, uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy):
 
 
 @nb.njit(**_opts)
-def dilatation(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, theta):
-    """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2)."""
+def dilatation(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, theta):
+    """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2), for the listed nodes."""
     S = len(s_len)
-    for i in nb.prange(len(theta)):
+    for t in nb.prange(len(nodes)):
+        i = nodes[t]
         uxi, uyi = ux[i], uy[i]
         a, b = row_ptr[i], row_ptr[i + 1]
         acc = 0.0
@@ -97,16 +98,18 @@ def inverse_shape_tensor(row_ptr, sid, alive, s_xi_x, s_xi_y, s_wv, rcond_min, n
 
 
 @nb.njit(**_opts)
-def dilatation_and_stress(row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
+def dilatation_and_stress(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
                           kinv, valid, C11, C12, G, theta, sxx, syy, sxy):
     """theta_i fused with the correspondence deformation gradient and the small-strain Hooke stress
     (paper eqs. 10-13; REFERENCE §3) over intact bonds: since Y = xi + eta, F - I = H K^-1 with
     H = sum omega eta(x)xi beta V; K^-1 comes from :func:`inverse_shape_tensor`.
 
     sigma_xx = C11 exx + C12 eyy, sigma_yy = C12 exx + C11 eyy, sigma_xy = 2 G exy; zero where valid = 0.
+    For the listed nodes.
     """
     S = len(s_len)
-    for i in nb.prange(len(theta)):
+    for t in nb.prange(len(nodes)):
+        i = nodes[t]
         uxi, uyi = ux[i], uy[i]
         a, b = row_ptr[i], row_ptr[i + 1]
         acc = 0.0
@@ -215,12 +218,13 @@ def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, 
 
 
 @nb.njit(**_opts)
-def force(row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy,
+def force(nodes, row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy,
           want_stretch, stretch):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2), optionally the bond stretch e/|xi|
-    (0 for broken bonds)."""
+    (0 for broken bonds), for the listed nodes."""
     S = len(s_len)
-    for i in nb.prange(len(fx)):
+    for t in nb.prange(len(nodes)):
+        i = nodes[t]
         uxi, uyi = ux[i], uy[i]
         pi, qi = p[i], q[i]
         a, b = row_ptr[i], row_ptr[i + 1]
@@ -299,26 +303,42 @@ def damage(row_ptr, sid, alive, s_beta, phi):
         phi[i] = 1.0 - ok / tot if tot > 0.0 else 0.0
 
 
+@nb.njit(cache=True, inline="always")
+def _chunk_true(mask, words, lo, hi, out, t):
+    """Visit the True entries of mask[lo:hi] (lo, hi multiples of 8 except at the end) in order, skipping
+    all-False 8-byte words; writes their indices to ``out`` from position t (when out is not empty).
+    Returns the position after the last one."""
+    w0, w1 = lo // 8, hi // 8
+    for w in range(w0, w1):
+        if words[w] != 0:
+            for k in range(8 * w, 8 * w + 8):
+                if mask[k]:
+                    if len(out):
+                        out[t] = k
+                    t += 1
+    for k in range(max(lo, 8 * w1), hi):
+        if mask[k]:
+            if len(out):
+                out[t] = k
+            t += 1
+    return t
+
+
 @nb.njit(parallel=True, cache=True)
 def true_indices(mask, chunks):
-    """np.flatnonzero(mask) in two parallel passes over ``chunks`` blocks (count, then fill in order)."""
+    """np.flatnonzero(mask) in two parallel passes over ``chunks`` blocks (count, then fill in order); the
+    mask is read 8 bytes at a time, so a sparse mask costs a fraction of a byte-wise scan."""
     n = len(mask)
-    size = (n + chunks - 1) // chunks
+    words = mask[: n - n % 8].view(np.uint64)
+    size = ((n + chunks - 1) // chunks + 7) // 8 * 8
     counts = np.zeros(chunks + 1, np.int64)
+    none = np.empty(0, np.int64)
     for c in nb.prange(chunks):
-        t = 0
-        for k in range(c * size, min(n, (c + 1) * size)):
-            if mask[k]:
-                t += 1
-        counts[c + 1] = t
+        counts[c + 1] = _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), none, 0)
     offs = np.cumsum(counts)
     out = np.empty(offs[-1], np.int64)
     for c in nb.prange(chunks):
-        t = offs[c]
-        for k in range(c * size, min(n, (c + 1) * size)):
-            if mask[k]:
-                out[t] = k
-                t += 1
+        _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), out, offs[c])
     return out
 
 

@@ -86,8 +86,8 @@ def strain_energy_density(model: Model, ux: np.ndarray, uy: np.ndarray, alive: n
     alive = d.alive0 if alive is None else alive
     st = d.stencil
     theta = np.empty(d.n_nodes)
-    kernels.dilatation(d.row_ptr, d.col, d.sid, alive, st.xi_x, st.xi_y, st.length, model.s_wv, ux, uy,
-                       model.inv_m, model.two_f, theta)
+    kernels.dilatation(np.arange(d.n_nodes), d.row_ptr, d.col, d.sid, alive, st.xi_x, st.xi_y, st.length,
+                       model.s_wv, ux, uy, model.inv_m, model.two_f, theta)
     W = np.empty(d.n_nodes)
     kernels.strain_energy_density(d.row_ptr, d.col, d.sid, alive, st.xi_x, st.xi_y, st.length, model.s_wv, ux, uy,
                                   model.inv_m, theta, model.energy_coefficient(), model.B, W)

@@ -13,11 +13,12 @@ from typing import Callable
 
 import numpy as np
 
-from . import kernels
+from . import grid_kernels, kernels
 from .criteria import CriterionContext, FailureCriterion, Fields
 from .errors import PdfailError, UnstableError
 from .loads import Loading
 from .model import RCOND_MIN, Model
+from .runs import Runs
 
 
 class Simulation:
@@ -25,7 +26,7 @@ class Simulation:
 
     def __init__(self, model: Model, loading: Loading | None = None, criterion: FailureCriterion | None = None, *,
                  dt: float, damping: float = 0.0, extra_fields: frozenset[str] = frozenset(),
-                 protected: np.ndarray | None = None):
+                 protected: np.ndarray | None = None, fast_path: bool = True):
         d = model.disc
         n, nb = d.n_nodes, d.n_bonds
         self.model = model
@@ -42,6 +43,7 @@ class Simulation:
         self.p = np.zeros(n)
         self.q = np.zeros(n)
         self.alive = d.alive0.copy()
+        self.runs = Runs(model, self.alive, enabled=fast_path)  # structured-grid fast path (pdfail.runs)
         self.stretch = np.zeros(nb, np.float32) if "stretch" in self.needs else np.zeros(1, np.float32)
         if "stress" in self.needs:
             self.stress = np.zeros((3, n))
@@ -77,6 +79,7 @@ class Simulation:
     def set_alive(self, alive: np.ndarray) -> None:
         """Replace the bond flags (tests, restarts); cached shape tensors are rebuilt."""
         self.alive[:] = alive
+        self.runs.reset(self.alive)
         if self.stress is not None:
             self._update_shape_tensors(np.arange(self.model.n_nodes))
 
@@ -86,20 +89,33 @@ class Simulation:
 
     # ------------------------------------------------------------------ physics
     def compute_forces(self) -> None:
-        """Dilatation (fused with F-bar and stress when needed), then pair forces (and stretch), then bond work."""
-        m, d = self.model, self.model.disc
+        """Dilatation (fused with F-bar and stress when needed), then pair forces (and stretch), then bond work.
+
+        Nodes of intact runs take the structured-grid kernels, all others the CSR kernels (same sums)."""
+        m, d, r = self.model, self.model.disc, self.runs
         st = d.stencil
         ux, uy = self.u
-        if self.stress is not None:
-            kernels.dilatation_and_stress(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
-                                          ux, uy, m.inv_m, m.two_f, self._kinv, self.stress_valid, m.C11, m.C12,
-                                          m.material.mu, self.theta, self.stress[0], self.stress[1], self.stress[2])
+        want_stress = self.stress is not None
+        sx, sy, sxy = self.stress if want_stress else (self.theta, self.theta, self.theta)
+        kinv = self._kinv if want_stress else np.zeros((1, 3))
+        valid = self.stress_valid if want_stress else np.zeros(1, np.uint8)
+        grid_kernels.dilatation_runs(r.start, r.length, r.pattern, r.active, r.D, st.xi_x, st.xi_y, st.length,
+                                     m.s_wv, ux, uy, m.inv_m, m.two_f, want_stress, kinv, valid, m.C11, m.C12,
+                                     m.material.mu, self.theta, sx, sy, sxy)
+        if want_stress:
+            kernels.dilatation_and_stress(r.slow, d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length,
+                                          m.s_wv, ux, uy, m.inv_m, m.two_f, kinv, valid, m.C11, m.C12,
+                                          m.material.mu, self.theta, sx, sy, sxy)
         else:
-            kernels.dilatation(d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy,
-                               m.inv_m, m.two_f, self.theta)
+            kernels.dilatation(r.slow, d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
+                               ux, uy, m.inv_m, m.two_f, self.theta)
         kernels.force_state_coefficients(self.theta, m.inv_m, m.A, m.B, self.p, self.q)
-        kernels.force(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length, m.s_wv,
-                      ux, uy, self.p, self.q, self.f[0], self.f[1], "stretch" in self.needs, self.stretch)
+        want_stretch = "stretch" in self.needs
+        grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, d.row_ptr, r.D, r.scf, st.xi_x, st.xi_y,
+                                st.length, m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch,
+                                self.stretch)
+        kernels.force(r.slow, d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length,
+                      m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch, self.stretch)
         if self.work is not None:
             kernels.accumulate_bond_work(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y,
                                          st.length, m.s_omega, ux, uy, self.p, self.q, self._e_old, self._t_old,
@@ -156,16 +172,19 @@ class Simulation:
             raise PdfailError(f"criterion {self.criterion.name!r} returned a mask of dtype {mask.dtype} and shape "
                               f"{mask.shape}; expected bool of shape {self.alive.shape}")
         ks = kernels.true_indices(mask, 64)
-        if len(ks) and self.protected is not None:
-            d = self.model.disc
-            src = np.searchsorted(d.row_ptr, ks, side="right") - 1
-            ks = ks[~(self.protected[src] | self.protected[d.col[ks]])]
+        if not len(ks):
+            return
+        d = self.model.disc
+        src = np.searchsorted(d.row_ptr, ks, side="right") - 1
+        if self.protected is not None:
+            keep = ~(self.protected[src] | self.protected[d.col[ks]])
+            ks, src = ks[keep], src[keep]
         if len(ks):
-            d = self.model.disc
             self.broken_pairs += kernels.break_bonds(d.row_ptr, d.col, self.alive, ks)
-            if self.stress is not None:  # K changes only at the two ends of a broken bond
-                src = np.searchsorted(d.row_ptr, ks, side="right") - 1
-                self._update_shape_tensors(np.unique(np.concatenate([src, d.col[ks]])))
+            ends = np.unique(np.concatenate([src, d.col[ks]]))  # K and the fast path change only here
+            self.runs.bonds_changed(ends)
+            if self.stress is not None:
+                self._update_shape_tensors(ends)
 
     def _update_shape_tensors(self, nodes: np.ndarray) -> None:
         d = self.model.disc

@@ -1,0 +1,145 @@
+"""Compiled loops over *runs*: the structured-grid fast path of the dilatation, stress and force passes.
+
+A run is up to :data:`pdfail.runs.RUN_LENGTH` consecutive node indices ``i0 .. i0 + n - 1`` whose bonds are all
+intact and whose neighbour for stencil entry s is node ``i + D[s]`` (one offset table ``D`` per run, see
+:mod:`pdfail.runs`). The loops therefore run stencil entry outside and node inside: every read of ``u``, ``p``
+and ``q`` is a contiguous slice, so LLVM vectorises the inner loop with no gather and no bond flag. The
+physics is exactly that of :mod:`pdfail.kernels` (REFERENCE §2-3, paper eqs. 10-13), in float64, summed in
+the same stencil order; the solver sends every node that is not in an intact run through those CSR kernels.
+
+Slices (``ux[a:b]``) are used on purpose: indexing ``ux[i + d]`` with a signed offset makes numba emit a
+negative-index wrap-around select, which turns the loads into gathers.
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .kernels import _fm
+
+_opts = dict(parallel=True, cache=True, fastmath=_fm, nogil=True)
+
+
+@nb.njit(**_opts)
+def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
+                    want_stress, kinv, valid, C11, C12, G, theta, sxx, syy, sxy):
+    """theta_i (REFERENCE §2) and, with ``want_stress``, the correspondence stress (paper eqs. 10-13) of every
+    node of every active run; the same sums as :func:`pdfail.kernels.dilatation_and_stress`."""
+    S = len(s_len)
+    for r in nb.prange(len(start)):
+        if not active[r]:
+            continue
+        i0 = start[r]
+        n = length[r]
+        Dr = D[pattern[r]]
+        uxi = ux[i0:i0 + n]
+        uyi = uy[i0:i0 + n]
+        acc = np.zeros(n)
+        if want_stress:
+            hxx = np.zeros(n)
+            hxy = np.zeros(n)
+            hyx = np.zeros(n)
+            hyy = np.zeros(n)
+            for s in range(S):
+                j0 = i0 + Dr[s]
+                uxj = ux[j0:j0 + n]
+                uyj = uy[j0:j0 + n]
+                xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
+                wL = s_wv[s] * L
+                wx = s_wv[s] * xx
+                wy = s_wv[s] * xy
+                for t in range(n):
+                    ex = uxj[t] - uxi[t]
+                    ey = uyj[t] - uyi[t]
+                    yx = xx + ex
+                    yy = xy + ey
+                    acc[t] += wL * (math.sqrt(yx * yx + yy * yy) - L)
+                    hxx[t] += ex * wx
+                    hxy[t] += ex * wy
+                    hyx[t] += ey * wx
+                    hyy[t] += ey * wy
+            for t in range(n):
+                i = i0 + t
+                if not valid[i]:
+                    sxx[i] = 0.0
+                    syy[i] = 0.0
+                    sxy[i] = 0.0
+                    continue
+                kx, kc, ky = kinv[i, 0], kinv[i, 1], kinv[i, 2]
+                gxx = hxx[t] * kx + hxy[t] * kc
+                gxy = hxx[t] * kc + hxy[t] * ky
+                gyx = hyx[t] * kx + hyy[t] * kc
+                gyy = hyx[t] * kc + hyy[t] * ky
+                sxx[i] = C11 * gxx + C12 * gyy
+                syy[i] = C12 * gxx + C11 * gyy
+                sxy[i] = G * (gxy + gyx)
+        else:
+            for s in range(S):
+                j0 = i0 + Dr[s]
+                uxj = ux[j0:j0 + n]
+                uyj = uy[j0:j0 + n]
+                xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
+                wL = s_wv[s] * L
+                for t in range(n):
+                    yx = xx + (uxj[t] - uxi[t])
+                    yy = xy + (uyj[t] - uyi[t])
+                    acc[t] += wL * (math.sqrt(yx * yx + yy * yy) - L)
+        for t in range(n):
+            theta[i0 + t] = two_f * inv_m[i0 + t] * acc[t]
+
+
+@nb.njit(**_opts)
+def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
+               fx, fy, want_stretch, stretch):
+    """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) for the nodes of every active run, times the run's
+    uniform surface-correction factor ``scf``; with ``want_stretch`` also the bond stretch e/|xi| into the
+    node's CSR row (the k-th bond of a run node has stencil id k). Same terms as :func:`pdfail.kernels.force`."""
+    S = len(s_len)
+    for r in nb.prange(len(start)):
+        if not active[r]:
+            continue
+        i0 = start[r]
+        n = length[r]
+        Dr = D[pattern[r]]
+        uxi = ux[i0:i0 + n]
+        uyi = uy[i0:i0 + n]
+        pi = p[i0:i0 + n]
+        qi = q[i0:i0 + n]
+        ax = np.zeros(n)
+        ay = np.zeros(n)
+        k0 = row_ptr[i0]
+        for s in range(S):
+            j0 = i0 + Dr[s]
+            uxj = ux[j0:j0 + n]
+            uyj = uy[j0:j0 + n]
+            pj = p[j0:j0 + n]
+            qj = q[j0:j0 + n]
+            xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
+            w = s_wv[s] * scf
+            if want_stretch:
+                st = stretch[k0 + s:k0 + n * S:S]
+                inv_L = 1.0 / L
+                for t in range(n):
+                    yx = xx + (uxj[t] - uxi[t])
+                    yy = xy + (uyj[t] - uyi[t])
+                    r2 = yx * yx + yy * yy
+                    inv_l = 1.0 / math.sqrt(r2)
+                    e = r2 * inv_l - L
+                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                    ax[t] += T * yx
+                    ay[t] += T * yy
+                    st[t] = e * inv_L
+            else:
+                for t in range(n):
+                    yx = xx + (uxj[t] - uxi[t])
+                    yy = xy + (uyj[t] - uyi[t])
+                    r2 = yx * yx + yy * yy
+                    inv_l = 1.0 / math.sqrt(r2)
+                    e = r2 * inv_l - L
+                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                    ax[t] += T * yx
+                    ay[t] += T * yy
+        fx[i0:i0 + n] = ax
+        fy[i0:i0 + n] = ay

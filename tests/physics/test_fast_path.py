@@ -1,0 +1,120 @@
+"""The structured-grid fast path (pdfail.runs, pdfail.grid_kernels) computes what the CSR kernels compute.
+
+Every comparison runs the same Simulation twice, with ``fast_path=False`` (all nodes through the CSR
+kernels) and with the default fast path, on bodies that exercise its edges: a pre-crack, a hole (offset
+tables change row by row around it), a disc (one table per row), bond breaking (runs leave the fast path).
+"""
+import numpy as np
+import pytest
+
+from pdfail import kernels
+from pdfail.geometry import Circle, Difference, Rectangle, Segment
+from pdfail.loads import Constraint, Loading
+from pdfail.solver import Simulation
+from pdfail_plugins.critical_stretch import CriticalStretch
+from pdfail_plugins.mnsc import MNSC
+from tests.helpers import plate
+
+BODIES = {
+    "cracked_plate": dict(nx=48, ny=40, cracks=[Segment(0.014, 0.02, 0.030, 0.02)]),
+    "plate_with_hole": dict(shape=Difference(Rectangle(0.0, 0.0, 0.05, 0.04), (Circle(0.025, 0.02, 0.006),))),
+    "disc": dict(shape=Circle(0.02, 0.02, 0.02)),
+}
+
+
+def smooth_field(model, seed=0):
+    """A non-affine displacement field (strains ~1e-3) with a little noise, so every term is exercised."""
+    x, y = model.disc.x[:, 0], model.disc.x[:, 1]
+    rng = np.random.default_rng(seed)
+    ux = 1e-3 * x + 2e-5 * np.sin(200 * y) + 1e-8 * rng.standard_normal(len(x))
+    uy = -4e-4 * y + 3e-5 * np.cos(150 * x) * y / 0.04 + 1e-8 * rng.standard_normal(len(x))
+    return ux, uy
+
+
+def pair(model, criterion_cls, params, **kw):
+    sims = []
+    for fast in (False, True):
+        crit = criterion_cls(params) if criterion_cls else None
+        sims.append(Simulation(model, kw.get("loading"), crit, dt=0.7 * model.stable_dt(), fast_path=fast))
+    return sims
+
+
+@pytest.mark.parametrize("body", sorted(BODIES))
+def test_fast_path_is_used_and_partition_is_consistent(body):
+    model = plate(m=3.0, **BODIES[body])
+    d = model.disc
+    sim = Simulation(model, None, None, dt=1e-8)
+    r = sim.runs
+    S = len(d.stencil.length)
+    in_run = np.concatenate([np.arange(a, a + n) for a, n in zip(r.start, r.length)])
+    # active runs and the slow list are a partition of the nodes
+    assert len(np.intersect1d(in_run, r.slow)) == 0 and len(in_run) + len(r.slow) == d.n_nodes
+    assert r.fast_nodes > 0.3 * d.n_nodes  # the fast path carries the bulk even of a small body
+    for a, n, p in zip(r.start, r.length, r.pattern):
+        for i in range(a, a + n):
+            row = slice(d.row_ptr[i], d.row_ptr[i + 1])
+            assert d.row_ptr[i + 1] - d.row_ptr[i] == S and sim.alive[row].all()
+            assert np.array_equal(d.col[row].astype(np.int64) - i, r.D[p])
+    if body == "disc":
+        assert len(r.D) > 5  # row lengths change, so offset tables do
+    if body == "cracked_plate":  # nodes whose bonds the pre-crack cut are never fast
+        cut = np.unique(np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))[~d.alive0])
+        assert len(cut) and np.isin(cut, r.slow).all()
+
+
+@pytest.mark.parametrize("body", sorted(BODIES))
+@pytest.mark.parametrize("needs", ["stress", "stretch"])
+def test_fast_path_matches_csr_kernels(body, needs):
+    model = plate(m=3.0, **BODIES[body])
+    crit, params = (MNSC, {"sigma_t": 1e12}) if needs == "stress" else (CriticalStretch, {"s0": 1.0})
+    slow, fast = pair(model, crit, params)
+    ux, uy = smooth_field(model)
+    for sim in (slow, fast):
+        sim.set_displacement(ux, uy)
+        sim.compute_forces()
+    scale = np.abs(slow.f).max()
+    assert np.abs(fast.f - slow.f).max() <= 1e-12 * scale
+    assert np.abs(fast.theta - slow.theta).max() <= 1e-12 * np.abs(slow.theta).max()
+    if needs == "stress":
+        assert np.abs(fast.stress - slow.stress).max() <= 1e-12 * np.abs(slow.stress).max()
+    else:
+        assert np.abs(fast.stretch - slow.stretch).max() <= 1e-6 * np.abs(slow.stretch).max()  # float32 storage
+
+
+def growing_crack(fast, criterion="critical_stretch"):
+    model = plate(**BODIES["cracked_plate"])
+    y = model.disc.x[:, 1]
+    top, bottom = np.flatnonzero(y > 0.038), np.flatnonzero(y < 0.002)
+    loading = Loading(model.n_nodes, [Constraint(top, 1, "velocity", 2.0), Constraint(bottom, 1, "velocity", -2.0)],
+                      [])
+    crit = CriticalStretch({"s0": 2e-3}) if criterion == "critical_stretch" else MNSC({"sigma_t": 4e6})
+    sim = Simulation(model, loading, crit, dt=0.8 * model.stable_dt(), fast_path=fast)
+    sim.run(300)
+    return sim
+
+
+@pytest.mark.parametrize("criterion", ["critical_stretch", "mnsc"])
+def test_growing_crack_same_with_and_without_fast_path(criterion):
+    slow, fast = growing_crack(False, criterion), growing_crack(True, criterion)
+    assert slow.broken_pairs > 20  # the crack grew, so runs left the fast path during the run
+    assert fast.runs.active.sum() < len(fast.runs.active)
+    assert fast.broken_pairs == slow.broken_pairs and np.array_equal(fast.alive, slow.alive)
+    assert np.abs(fast.u - slow.u).max() <= 1e-9 * np.abs(slow.u).max()
+
+
+def test_set_alive_rebuilds_the_partition():
+    model = plate(**BODIES["cracked_plate"])
+    sim = Simulation(model, None, None, dt=1e-8)
+    before = sim.runs.fast_nodes
+    alive = sim.alive.copy()
+    i = int(sim.runs.start[len(sim.runs.start) // 2])  # a fast node: cut its whole family
+    alive[model.disc.row_ptr[i]:model.disc.row_ptr[i + 1]] = 0
+    sim.set_alive(alive)
+    assert i in sim.runs.slow and sim.runs.fast_nodes < before
+
+
+@pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 63, 64, 65, 1001, 100_003])
+@pytest.mark.parametrize("density", [0.0, 1e-3, 0.3, 1.0])
+def test_true_indices_is_flatnonzero(n, density):
+    mask = np.random.default_rng(n).random(n) < density
+    assert np.array_equal(kernels.true_indices(mask, 64), np.flatnonzero(mask))
