@@ -6,7 +6,7 @@ proposal (irreversibly, to both directions of each pair). See the README's plugi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, Callable, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -20,7 +20,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .materials import Material
 
 #: Fields a criterion may declare in ``needs``; the solver computes only the declared ones.
-FIELDS = frozenset({"stretch", "stress", "bond_work"})
+FIELDS = frozenset({"stretch", "node_stretch", "stress", "bond_work"})
 
 
 class NoParams(BaseModel):
@@ -51,6 +51,10 @@ class Fields:
     - ``sid`` (n_bonds): stencil id of each bond; ``stencil.xi_x/xi_y/length`` give its reference vector;
     - ``alive`` (n_bonds, uint8): 1 for intact bonds;
     - ``stretch`` (n_bonds, float32) when ``"stretch"`` is needed: e/|xi|, 0 for broken bonds;
+    - ``stretch_max``, ``stretch_min`` (n, float64) when ``"node_stretch"`` is needed: the largest and smallest
+      stretch of each node's row (0 included, as broken bonds count 0), and ``row_stretch(nodes)`` ->
+      (offsets, values): the float64 stretch of those nodes' CSR rows, computed on demand. A criterion that
+      only looks at bonds above a threshold needs no per-bond array this way (``critical_stretch`` does this);
     - ``stress`` (3, n) float64 rows sxx, syy, sxy and ``stress_valid`` (n, uint8) when ``"stress"`` is needed;
     - ``bond_work`` (n_bonds, float64) when ``"bond_work"`` is needed: work of the pair force per V_i V_j (J/m^6).
     """
@@ -66,6 +70,9 @@ class Fields:
     stress: np.ndarray | None = None
     stress_valid: np.ndarray | None = None
     bond_work: np.ndarray | None = None
+    stretch_max: np.ndarray | None = None
+    stretch_min: np.ndarray | None = None
+    row_stretch: "Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None" = None
 
     @property
     def n_nodes(self) -> int:

@@ -92,10 +92,11 @@ def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_
 
 @nb.njit(**_opts)
 def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
-               fx, fy, want_stretch, stretch):
+               fx, fy, want_stretch, stretch, want_extremes, smax, smin):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) for the nodes of every active run, times the run's
     uniform surface-correction factor ``scf``; with ``want_stretch`` also the bond stretch e/|xi| into the
-    node's CSR row (the k-th bond of a run node has stencil id k). Same terms as :func:`pdfail.kernels.force`."""
+    node's CSR row (the k-th bond of a run node has stencil id k), with ``want_extremes`` the largest and
+    smallest stretch of each node (and 0). Same terms as :func:`pdfail.kernels.force`."""
     S = len(s_len)
     for r in nb.prange(len(start)):
         if not active[r]:
@@ -109,7 +110,10 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
         qi = q[i0:i0 + n]
         ax = np.zeros(n)
         ay = np.zeros(n)
+        hi = np.zeros(n)
+        lo = np.zeros(n)
         k0 = row_ptr[i0]
+        buf = np.empty((S, n), np.float32) if want_stretch else np.empty((0, 0), np.float32)
         for s in range(S):
             j0 = i0 + Dr[s]
             uxj = ux[j0:j0 + n]
@@ -119,7 +123,7 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
             xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
             w = s_wv[s] * scf
             if want_stretch:
-                st = stretch[k0 + s:k0 + n * S:S]
+                bs = buf[s]
                 inv_L = 1.0 / L
                 for t in range(n):
                     yx = xx + (uxj[t] - uxi[t])
@@ -130,7 +134,22 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
                     T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
                     ax[t] += T * yx
                     ay[t] += T * yy
-                    st[t] = e * inv_L
+                    bs[t] = e * inv_L
+                    hi[t] = max(hi[t], e * inv_L)
+                    lo[t] = min(lo[t], e * inv_L)
+            elif want_extremes:
+                inv_L = 1.0 / L
+                for t in range(n):
+                    yx = xx + (uxj[t] - uxi[t])
+                    yy = xy + (uyj[t] - uyi[t])
+                    r2 = yx * yx + yy * yy
+                    inv_l = 1.0 / math.sqrt(r2)
+                    e = r2 * inv_l - L
+                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                    ax[t] += T * yx
+                    ay[t] += T * yy
+                    hi[t] = max(hi[t], e * inv_L)
+                    lo[t] = min(lo[t], e * inv_L)
             else:
                 for t in range(n):
                     yx = xx + (uxj[t] - uxi[t])
@@ -143,3 +162,11 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
                     ay[t] += T * yy
         fx[i0:i0 + n] = ax
         fy[i0:i0 + n] = ay
+        if want_extremes:
+            smax[i0:i0 + n] = hi
+            smin[i0:i0 + n] = lo
+        if want_stretch:  # transpose the run's stretches into its CSR rows (contiguous writes)
+            rows = stretch[k0:k0 + n * S]
+            for t in range(n):
+                for s in range(S):
+                    rows[t * S + s] = buf[s, t]

@@ -201,8 +201,8 @@ def force_state_coefficients(theta, inv_m, A, B, p, q):
 
 
 @nb.njit(cache=True, inline="always", fastmath=_fm)
-def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
-                want_stretch, stretch):
+def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q):
+    """(force x, force y, stretch e/|xi|, 0 if broken) of bond k with stencil id s to node j."""
     yx = s_xi_x[s] + (ux[j] - uxi)
     yy = s_xi_y[s] + (uy[j] - uyi)
     r2 = yx * yx + yy * yy
@@ -212,16 +212,14 @@ def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, 
     T = alive[k] * s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e) * inv_l
     if use_scf:
         T *= scf[k]
-    if want_stretch:
-        stretch[k] = alive[k] * (e / L)
-    return T * yx, T * yy
+    return T * yx, T * yy, alive[k] * (e / L)
 
 
 @nb.njit(**_opts)
 def force(nodes, row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy,
-          want_stretch, stretch):
-    """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2), optionally the bond stretch e/|xi|
-    (0 for broken bonds), for the listed nodes."""
+          want_stretch, stretch, want_extremes, smax, smin):
+    """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2) for the listed nodes; optionally
+    the bond stretch e/|xi| (0 for broken bonds) and, per node, the largest and smallest of those stretches."""
     S = len(s_len)
     for t in nb.prange(len(nodes)):
         i = nodes[t]
@@ -230,21 +228,41 @@ def force(nodes, row_ptr, col, sid, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, 
         a, b = row_ptr[i], row_ptr[i + 1]
         ax = 0.0
         ay = 0.0
-        if b - a == S:
-            for s in range(S):
-                k = a + s
-                gx, gy = _pair_force(k, s, col[k], uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len,
-                                     s_wv, ux, uy, p, q, want_stretch, stretch)
-                ax += gx
-                ay += gy
-        else:
-            for k in range(a, b):
-                gx, gy = _pair_force(k, sid[k], col[k], uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y,
-                                     s_len, s_wv, ux, uy, p, q, want_stretch, stretch)
-                ax += gx
-                ay += gy
+        hi = 0.0
+        lo = 0.0
+        full = b - a == S
+        for k in range(a, b):
+            gx, gy, st = _pair_force(k, k - a if full else sid[k], col[k], uxi, uyi, pi, qi, alive, scf, use_scf,
+                                     s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q)
+            ax += gx
+            ay += gy
+            if want_stretch:
+                stretch[k] = st
+            hi = max(hi, st)
+            lo = min(lo, st)
         fx[i] = ax
         fy[i] = ay
+        if want_extremes:
+            smax[i] = hi
+            smin[i] = lo
+
+
+@nb.njit(**_opts)
+def row_stretch(nodes, offsets, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, ux, uy, out):
+    """Float64 stretch e/|xi| (0 for broken bonds) of the CSR rows of ``nodes``, concatenated: row t occupies
+    out[offsets[t]:offsets[t + 1]] in CSR order (REFERENCE §1). The same arithmetic as :func:`force`."""
+    for t in nb.prange(len(nodes)):
+        i = nodes[t]
+        a = row_ptr[i]
+        o = offsets[t]
+        for k in range(a, row_ptr[i + 1]):
+            s = sid[k]
+            j = col[k]
+            yx = s_xi_x[s] + (ux[j] - ux[i])
+            yy = s_xi_y[s] + (uy[j] - uy[i])
+            r2 = yx * yx + yy * yy
+            L = s_len[s]
+            out[o + k - a] = alive[k] * ((r2 * (1.0 / math.sqrt(r2)) - L) / L)
 
 
 @nb.njit(**_opts)

@@ -45,6 +45,9 @@ class Simulation:
         self.alive = d.alive0.copy()
         self.runs = Runs(model, self.alive, enabled=fast_path)  # structured-grid fast path (pdfail.runs)
         self.stretch = np.zeros(nb, np.float32) if "stretch" in self.needs else np.zeros(1, np.float32)
+        want_ext = "node_stretch" in self.needs
+        self.stretch_max = np.zeros(n if want_ext else 1)
+        self.stretch_min = np.zeros(n if want_ext else 1)
         if "stress" in self.needs:
             self.stress = np.zeros((3, n))
             self.stress_valid = np.ones(n, np.uint8)
@@ -111,11 +114,13 @@ class Simulation:
                                ux, uy, m.inv_m, m.two_f, self.theta)
         kernels.force_state_coefficients(self.theta, m.inv_m, m.A, m.B, self.p, self.q)
         want_stretch = "stretch" in self.needs
+        want_ext = "node_stretch" in self.needs
         grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, d.row_ptr, r.D, r.scf, st.xi_x, st.xi_y,
                                 st.length, m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch,
-                                self.stretch)
+                                self.stretch, want_ext, self.stretch_max, self.stretch_min)
         kernels.force(r.slow, d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length,
-                      m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch, self.stretch)
+                      m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch, self.stretch, want_ext,
+                      self.stretch_max, self.stretch_min)
         if self.work is not None:
             kernels.accumulate_bond_work(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y,
                                          st.length, m.s_omega, ux, uy, self.p, self.q, self._e_old, self._t_old,
@@ -134,8 +139,22 @@ class Simulation:
 
     def fields(self) -> Fields:
         d = self.model.disc
+        ext = "node_stretch" in self.needs
         return Fields(self.step_count, self.time, d.row_ptr, d.col, d.sid, d.stencil, self.alive,
-                      self.stretch if "stretch" in self.needs else None, self.stress, self.stress_valid, self.work)
+                      self.stretch if "stretch" in self.needs else None, self.stress, self.stress_valid, self.work,
+                      self.stretch_max if ext else None, self.stretch_min if ext else None,
+                      self.row_stretch if ext else None)
+
+    def row_stretch(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(offsets, values): float64 stretch e/|xi| (0 for broken bonds) of the CSR rows of ``nodes``."""
+        d = self.model.disc
+        nodes = np.asarray(nodes, np.int64)
+        offsets = np.zeros(len(nodes) + 1, np.int64)
+        np.cumsum(d.row_ptr[nodes + 1] - d.row_ptr[nodes], out=offsets[1:])
+        values = np.empty(offsets[-1])
+        kernels.row_stretch(nodes, offsets, d.row_ptr, d.col, d.sid, self.alive, d.stencil.xi_x, d.stencil.xi_y,
+                            d.stencil.length, self.u[0], self.u[1], values)
+        return offsets, values
 
     def step(self) -> None:
         """One velocity-Verlet step (paper eq. 9), then the criterion's proposal is applied."""

@@ -70,8 +70,8 @@ class Recorder:
         criterion.propose = self  # the solver calls criterion.propose(fields)
 
     def __call__(self, fields):
-        before = {k: getattr(fields, k).copy() for k in ("alive", "stretch", "stress", "stress_valid", "bond_work")
-                  if getattr(fields, k) is not None}
+        names = ("alive", "stretch", "stress", "stress_valid", "bond_work", "stretch_max", "stretch_min")
+        before = {k: getattr(fields, k).copy() for k in names if getattr(fields, k) is not None}
         mask = self.inner(fields)
         for k, v in before.items():
             if not np.array_equal(v, getattr(fields, k)):

@@ -25,16 +25,35 @@ class CriticalStretchParams(BaseModel):
     tension_only: bool = True
 
 
-@nb.njit(parallel=True, cache=True)
-def _over(stretch, s0, tension_only, mask):
-    """mask[k] = s > s0 (or |s| > s0); one parallel pass, returns the count (paper eq. 6)."""
+@nb.njit(cache=True)
+def _hot_nodes(smax, smin, s0, tension_only):
+    """Nodes whose largest stretch (or largest |stretch|) may exceed s0: a superset with a 1e-12 margin, so
+    the per-bond test on the on-demand row stretches alone decides (paper eq. 6)."""
+    lim = s0 * (1.0 - 1e-12)
+    out = np.empty(len(smax), np.int64)
+    n = 0
+    for i in range(len(smax)):
+        if smax[i] > lim or (not tension_only and -smin[i] > lim):
+            out[n] = i
+            n += 1
+    return out[:n]
+
+
+@nb.njit(cache=True)
+def _mark(nodes, offsets, values, row_ptr, s0, tension_only, last, mask):
+    """Clear the rows marked last step, then mask[k] = s > s0 (or |s| > s0) on the rows of ``nodes``; returns
+    the number of bonds marked."""
+    for t in range(len(last)):
+        i = last[t]
+        mask[row_ptr[i]:row_ptr[i + 1]] = False
     count = 0
-    for k in nb.prange(len(stretch)):
-        s = stretch[k]
-        hit = s > s0 if tension_only else abs(s) > s0
-        mask[k] = hit
-        if hit:
-            count += 1
+    for t in range(len(nodes)):
+        a = row_ptr[nodes[t]]
+        for q in range(offsets[t], offsets[t + 1]):
+            s = values[q]
+            hit = s > s0 if tension_only else abs(s) > s0
+            mask[a + q - offsets[t]] = hit
+            count += hit
     return count
 
 
@@ -44,7 +63,7 @@ class CriticalStretch(FailureCriterion):
     name = "critical_stretch"
     summary = "bond breaks when its stretch exceeds s0 (s0 given or from G0, LPS formula)"
     Params = CriticalStretchParams
-    needs = frozenset({"stretch"})
+    needs = frozenset({"node_stretch"})  # node extremes every step, row stretches only where they can exceed s0
 
     def bind(self, context):
         super().bind(context)
@@ -61,10 +80,15 @@ class CriticalStretch(FailureCriterion):
             else:
                 self.s0 = critical_stretch_bond_based(mat.E, G0, context.horizon, mat.plane)
         self._mask = np.zeros(context.n_bonds, bool)
+        self._last = np.zeros(0, np.int64)
 
     def propose(self, fields):
         # broken bonds carry stretch 0, so they are never proposed again
-        n = _over(fields.stretch, np.float32(self.s0), self.params.tension_only, self._mask)
+        tension_only = self.params.tension_only
+        hot = _hot_nodes(fields.stretch_max, fields.stretch_min, self.s0, tension_only)
+        offsets, values = fields.row_stretch(hot)
+        n = _mark(hot, offsets, values, fields.row_ptr, self.s0, tension_only, self._last, self._mask)
+        self._last = hot
         return self._mask if n else None
 
     def describe(self):

@@ -9,7 +9,7 @@ S0 = 1e-3
 
 def test_bonds_break_exactly_when_stretch_exceeds_s0_and_never_heal():
     model = plate(20, 20)
-    sim = simulation(model, CriticalStretch({"s0": S0}))
+    sim = simulation(model, CriticalStretch({"s0": S0}), extra_fields=frozenset({"stretch"}))
     st = model.disc.stencil
     cos2 = (st.xi_x / st.length)[model.disc.sid] ** 2  # uniaxial eps_xx: s = eps cos^2(alpha) (small strain)
     for eps in (0.5 * S0, 0.999 * S0):

@@ -31,11 +31,12 @@ def smooth_field(model, seed=0):
     return ux, uy
 
 
-def pair(model, criterion_cls, params, **kw):
+def pair(model, criterion_cls, params):
     sims = []
     for fast in (False, True):
         crit = criterion_cls(params) if criterion_cls else None
-        sims.append(Simulation(model, kw.get("loading"), crit, dt=0.7 * model.stable_dt(), fast_path=fast))
+        sims.append(Simulation(model, None, crit, dt=0.7 * model.stable_dt(), fast_path=fast,
+                               extra_fields=frozenset({"stretch"})))
     return sims
 
 
@@ -77,8 +78,17 @@ def test_fast_path_matches_csr_kernels(body, needs):
     assert np.abs(fast.theta - slow.theta).max() <= 1e-12 * np.abs(slow.theta).max()
     if needs == "stress":
         assert np.abs(fast.stress - slow.stress).max() <= 1e-12 * np.abs(slow.stress).max()
-    else:
+    else:  # critical_stretch: node extremes, on-demand rows, and the float32 per-bond field all agree
         assert np.abs(fast.stretch - slow.stretch).max() <= 1e-6 * np.abs(slow.stretch).max()  # float32 storage
+        for sim in (slow, fast):
+            d = sim.model.disc
+            offsets, values = sim.row_stretch(np.arange(d.n_nodes))
+            assert np.array_equal(offsets, d.row_ptr)
+            assert np.abs(values - slow.stretch).max() <= 1e-6 * np.abs(values).max()
+            rows = np.split(values, d.row_ptr[1:-1])
+            hi = np.array([max(0.0, r.max()) for r in rows])
+            lo = np.array([min(0.0, r.min()) for r in rows])
+            assert np.abs(sim.stretch_max - hi).max() <= 1e-12 and np.abs(sim.stretch_min - lo).max() <= 1e-12
 
 
 def growing_crack(fast, criterion="critical_stretch"):

@@ -24,7 +24,7 @@ def stretch64(sim):
 
 def test_float32_stretch_on_the_patch_test():
     model = plate(20, 20)
-    sim = Simulation(model, criterion=CriticalStretch({"s0": 1.0}), dt=1e-9)
+    sim = Simulation(model, criterion=CriticalStretch({"s0": 1.0}), dt=1e-9, extra_fields=frozenset({"stretch"}))
     sim.set_displacement(*affine(model, [[1.3e-3, 4e-4], [-2e-4, -7e-4]]))
     sim.compute_forces()
     s64 = stretch64(sim)
@@ -37,7 +37,8 @@ def test_float32_stretch_takes_the_same_decisions_along_a_crack_path():
     y = model.disc.x[:, 1]
     top, bottom = np.flatnonzero(y > 0.038), np.flatnonzero(y < 0.002)
     loading = Loading(model.n_nodes, [Constraint(top, 1, "velocity", 2.0), Constraint(bottom, 1, "velocity", -2.0)], [])
-    sim = Simulation(model, loading, CriticalStretch({"s0": s0}), dt=0.8 * model.stable_dt())
+    sim = Simulation(model, loading, CriticalStretch({"s0": s0}), dt=0.8 * model.stable_dt(),
+                     extra_fields=frozenset({"stretch"}))
     checked = 0
     for _ in range(40):
         sim.run(10)
