@@ -1,7 +1,7 @@
 """Compiled loops over *runs*: the structured-grid fast path of the dilatation, stress and force passes.
 
 A run is up to :data:`pdfail.runs.RUN_LENGTH` consecutive node indices ``i0 .. i0 + n - 1`` whose bonds are all
-intact and whose neighbour for stencil entry s is node ``i + D[s]`` (one offset table ``D`` per run, see
+intact and whose q-th bond has stencil id ``SID[q]`` and neighbour ``i + D[q]`` (one pattern per run, see
 :mod:`pdfail.runs`). The loops therefore run stencil entry outside and node inside: every read of ``u``, ``p``
 and ``q`` is a contiguous slice, so LLVM vectorises the inner loop with no gather and no bond flag. The
 physics is exactly that of :mod:`pdfail.kernels` (REFERENCE §2-3, paper eqs. 10-13), in float64, summed in
@@ -23,17 +23,18 @@ _opts = dict(parallel=True, cache=True, fastmath=_fm, nogil=True)
 
 
 @nb.njit(**_opts)
-def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
+def dilatation_runs(start, length, pattern, active, NS, SID, D, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
                     want_stress, kinv, valid, C11, C12, G, theta, sxx, syy, sxy):
     """theta_i (REFERENCE §2) and, with ``want_stress``, the correspondence stress (paper eqs. 10-13) of every
     node of every active run; the same sums as :func:`pdfail.kernels.dilatation_and_stress`."""
-    S = len(s_len)
     for r in nb.prange(len(start)):
         if not active[r]:
             continue
         i0 = start[r]
         n = length[r]
         Dr = D[pattern[r]]
+        Sr = SID[pattern[r]]
+        S = NS[pattern[r]]
         uxi = ux[i0:i0 + n]
         uyi = uy[i0:i0 + n]
         acc = np.zeros(n)
@@ -42,8 +43,9 @@ def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_
             hxy = np.zeros(n)
             hyx = np.zeros(n)
             hyy = np.zeros(n)
-            for s in range(S):
-                j0 = i0 + Dr[s]
+            for c in range(S):
+                j0 = i0 + Dr[c]
+                s = Sr[c]
                 uxj = ux[j0:j0 + n]
                 uyj = uy[j0:j0 + n]
                 xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
@@ -76,8 +78,9 @@ def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_
                 syy[i] = C12 * gxx + C11 * gyy
                 sxy[i] = G * (gxy + gyx)
         else:
-            for s in range(S):
-                j0 = i0 + Dr[s]
+            for c in range(S):
+                j0 = i0 + Dr[c]
+                s = Sr[c]
                 uxj = ux[j0:j0 + n]
                 uyj = uy[j0:j0 + n]
                 xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
@@ -91,19 +94,20 @@ def dilatation_runs(start, length, pattern, active, D, s_xi_x, s_xi_y, s_len, s_
 
 
 @nb.njit(**_opts)
-def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
+def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q,
                fx, fy, want_stretch, stretch, want_extremes, smax, smin):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) for the nodes of every active run, times the run's
     uniform surface-correction factor ``scf``; with ``want_stretch`` also the bond stretch e/|xi| into the
-    node's CSR row (the k-th bond of a run node has stencil id k), with ``want_extremes`` the largest and
+    node's CSR row, with ``want_extremes`` the largest and
     smallest stretch of each node (and 0). Same terms as :func:`pdfail.kernels.force`."""
-    S = len(s_len)
     for r in nb.prange(len(start)):
         if not active[r]:
             continue
         i0 = start[r]
         n = length[r]
         Dr = D[pattern[r]]
+        Sr = SID[pattern[r]]
+        S = NS[pattern[r]]
         uxi = ux[i0:i0 + n]
         uyi = uy[i0:i0 + n]
         pi = p[i0:i0 + n]
@@ -114,8 +118,9 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
         lo = np.zeros(n)
         k0 = row_ptr[i0]
         buf = np.empty((S, n), np.float32) if want_stretch else np.empty((0, 0), np.float32)
-        for s in range(S):
-            j0 = i0 + Dr[s]
+        for c in range(S):
+            j0 = i0 + Dr[c]
+            s = Sr[c]
             uxj = ux[j0:j0 + n]
             uyj = uy[j0:j0 + n]
             pj = p[j0:j0 + n]
@@ -123,7 +128,7 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
             xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
             w = s_wv[s] * scf
             if want_stretch:
-                bs = buf[s]
+                bs = buf[c]
                 inv_L = 1.0 / L
                 for t in range(n):
                     yx = xx + (uxj[t] - uxi[t])
@@ -168,5 +173,5 @@ def force_runs(start, length, pattern, active, row_ptr, D, scf, s_xi_x, s_xi_y, 
         if want_stretch:  # transpose the run's stretches into its CSR rows (contiguous writes)
             rows = stretch[k0:k0 + n * S]
             for t in range(n):
-                for s in range(S):
-                    rows[t * S + s] = buf[s, t]
+                for c in range(S):
+                    rows[t * S + c] = buf[c, t]

@@ -1,16 +1,12 @@
 """Runs of regular nodes: which nodes may take the structured-grid fast path (:mod:`pdfail.grid_kernels`).
 
-Nodes are numbered row-major on the grid, so far from boundaries, holes and cracks the neighbour of node i
-for stencil entry s is node ``i + D[s]`` with the same offset table D for a whole stretch of consecutive
-nodes. A node is *regular* when
-
-- its family is the full stencil (its CSR row has one bond per stencil entry, in stencil order),
-- its neighbours are ``i + D[s]`` for the offset table of the run it joins,
-- all its bonds are intact, and (with surface correction) all carry the same factor as the reference node.
-
-A *run* is up to :data:`RUN_LENGTH` consecutive regular nodes sharing one offset table. A run stays active
-until one of its nodes loses a bond; from then on its nodes go through the CSR kernels, which handle any
-family. Both paths compute the same float64 sums in the same stencil order.
+Nodes are numbered row-major on the grid, so away from holes and cracks consecutive nodes of a grid row have
+the same family *shape*: the same stencil entries, in the same order, with neighbour ``i + D[q]`` for the
+q-th bond. Interior nodes all share the full stencil; the nodes of a band along the top or bottom edge share
+a partial one. A *run* is up to :data:`RUN_LENGTH` consecutive nodes with one shape (a *pattern*: row length,
+stencil ids, offsets) whose bonds are all intact and (with surface correction) all carry the reference
+node's factor. A run stays active until one of its nodes loses a bond; from then on its nodes go through
+the CSR kernels, which handle any family. Both paths compute the same float64 sums in the same order.
 """
 from __future__ import annotations
 
@@ -19,57 +15,96 @@ import numpy as np
 
 #: nodes per run: short enough that a breaking bond sends few nodes to the slow path, long enough to vectorise
 RUN_LENGTH = 64
-#: distinct offset tables kept (one per row segment of a non-rectangular body); beyond it nodes go slow
-MAX_PATTERNS = 4096
+
+
+@nb.njit(cache=True, inline="always")
+def _intact(i, row_ptr, alive, scf, use_scf, scf_ref):
+    for k in range(row_ptr[i], row_ptr[i + 1]):
+        if not alive[k] or (use_scf and scf[k] != scf_ref):
+            return False
+    return True
+
+
+@nb.njit(cache=True, inline="always")
+def _same_shape(i, j, row_ptr, col, sid):
+    """Rows i and j have the same stencil ids and the same neighbour offsets (col - node)."""
+    a, b = row_ptr[i], row_ptr[j]
+    if row_ptr[i + 1] - a != row_ptr[j + 1] - b:
+        return False
+    for q in range(row_ptr[i + 1] - a):
+        if sid[a + q] != sid[b + q] or col[a + q] - i != col[b + q] - j:
+            return False
+    return True
 
 
 @nb.njit(cache=True)
-def _classify(row_ptr, col, alive, scf, use_scf, scf_ref, S, run_length, max_patterns):
-    """Sequential scan: (run start, run length, run pattern, offset tables, node -> run) of the regular nodes."""
+def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, run_length):
+    """Sequential scan: (run start, length, pattern; pattern tables: row length, stencil ids, offsets;
+    node -> run). A node starts a run only when the next node has the same row shape, so the lone nodes of
+    a left or right boundary band do not use up patterns."""
     n = len(row_ptr) - 1
-    D = np.empty((max_patterns, S), np.int64)
+    cap = 16
+    NS = np.zeros(cap, np.int64)
+    SID = np.zeros((cap, S), np.int64)
+    D = np.zeros((cap, S), np.int64)
     P = 0
     start = np.empty(n, np.int64)
     length = np.empty(n, np.int64)
     pattern = np.empty(n, np.int64)
     node_run = np.full(n, -1, np.int32)
     R = 0
-    cur = -1  # current pattern
     last = -2  # last node added to run R - 1
     for i in range(n):
-        a = row_ptr[i]
-        if row_ptr[i + 1] - a != S:
+        if row_ptr[i + 1] == row_ptr[i] or not _intact(i, row_ptr, alive, scf, use_scf, scf_ref):
             continue
-        ok = True
-        for s in range(S):
-            if not alive[a + s] or (use_scf and scf[a + s] != scf_ref):
-                ok = False
-                break
-        if not ok:
-            continue
-        same = cur >= 0
-        if same:
-            for s in range(S):
-                if col[a + s] - i != D[cur, s]:
-                    same = False
-                    break
-        if not same:
-            if P == max_patterns:
-                continue
-            for s in range(S):
-                D[P, s] = col[a + s] - i
-            cur = P
-            P += 1
-        if R > 0 and last == i - 1 and pattern[R - 1] == cur and length[R - 1] < run_length:
+        if R > 0 and last == i - 1 and length[R - 1] < run_length and _same_shape(last, i, row_ptr, col, sid):
             length[R - 1] += 1
-        else:
+        elif R > 0 and last == i - 1 and _same_shape(last, i, row_ptr, col, sid):
+            start[R] = i  # a full run ends: the next one continues the pattern
+            length[R] = 1
+            pattern[R] = pattern[R - 1]
+            R += 1
+        elif i + 1 < n and _same_shape(i, i + 1, row_ptr, col, sid) and _intact(i + 1, row_ptr, alive, scf,
+                                                                                    use_scf, scf_ref):
+            cur = -1
+            if P > 0:  # reuse the last pattern when it fits (the interior after a band row, say)
+                a = row_ptr[i]
+                m = row_ptr[i + 1] - a
+                if NS[P - 1] == m:
+                    cur = P - 1
+                    for q in range(m):
+                        if SID[P - 1, q] != sid[a + q] or D[P - 1, q] != col[a + q] - i:
+                            cur = -1
+                            break
+            if cur < 0:
+                if P == cap:
+                    cap *= 2
+                    NS2 = np.zeros(cap, np.int64)
+                    SID2 = np.zeros((cap, S), np.int64)
+                    D2 = np.zeros((cap, S), np.int64)
+                    NS2[:P] = NS[:P]
+                    SID2[:P] = SID[:P]
+                    D2[:P] = D[:P]
+                    NS, SID, D = NS2, SID2, D2
+                a = row_ptr[i]
+                m = row_ptr[i + 1] - a
+                NS[P] = m
+                for q in range(m):
+                    SID[P, q] = sid[a + q]
+                    D[P, q] = col[a + q] - i
+                cur = P
+                P += 1
             start[R] = i
             length[R] = 1
             pattern[R] = cur
             R += 1
+        else:
+            continue
         node_run[i] = R - 1
         last = i
-    return start[:R].copy(), length[:R].copy(), pattern[:R].copy(), D[:max(P, 1)].copy(), node_run
+    P = max(P, 1)
+    return (start[:R].copy(), length[:R].copy(), pattern[:R].copy(), NS[:P].copy(), SID[:P].copy(),
+            D[:P].copy(), node_run)
 
 
 class Runs:
@@ -85,15 +120,18 @@ class Runs:
         d, m = self.model.disc, self.model
         S = len(d.stencil.length)
         n = d.n_nodes
-        full = np.flatnonzero(np.diff(d.row_ptr) == S) if self.enabled else np.zeros(0, np.int64)
+        full = np.flatnonzero(np.diff(d.row_ptr) == S)
         scf_ref = float(m.scf[d.row_ptr[full[len(full) // 2]]]) if (len(full) and m.use_scf) else 1.0
-        if len(full):
-            self.start, self.length, self.pattern, self.D, self.node_run = _classify(
-                d.row_ptr, d.col, alive, m.scf, m.use_scf, np.float32(scf_ref), S, RUN_LENGTH, MAX_PATTERNS)
+        if self.enabled:
+            (self.start, self.length, self.pattern, self.NS, self.SID, self.D,
+             self.node_run) = _classify(d.row_ptr, d.col, d.sid, alive, m.scf, m.use_scf, np.float32(scf_ref), S,
+                                        RUN_LENGTH)
         else:
             self.start = np.zeros(0, np.int64)
             self.length = np.zeros(0, np.int64)
             self.pattern = np.zeros(0, np.int64)
+            self.NS = np.zeros(1, np.int64)
+            self.SID = np.zeros((1, S), np.int64)
             self.D = np.zeros((1, S), np.int64)
             self.node_run = np.full(n, -1, np.int32)
         self.scf = scf_ref

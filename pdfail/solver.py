@@ -102,9 +102,9 @@ class Simulation:
         sx, sy, sxy = self.stress if want_stress else (self.theta, self.theta, self.theta)
         kinv = self._kinv if want_stress else np.zeros((1, 3))
         valid = self.stress_valid if want_stress else np.zeros(1, np.uint8)
-        grid_kernels.dilatation_runs(r.start, r.length, r.pattern, r.active, r.D, st.xi_x, st.xi_y, st.length,
-                                     m.s_wv, ux, uy, m.inv_m, m.two_f, want_stress, kinv, valid, m.C11, m.C12,
-                                     m.material.mu, self.theta, sx, sy, sxy)
+        grid_kernels.dilatation_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, st.xi_x, st.xi_y,
+                                     st.length, m.s_wv, ux, uy, m.inv_m, m.two_f, want_stress, kinv, valid, m.C11,
+                                     m.C12, m.material.mu, self.theta, sx, sy, sxy)
         if want_stress:
             kernels.dilatation_and_stress(r.slow, d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length,
                                           m.s_wv, ux, uy, m.inv_m, m.two_f, kinv, valid, m.C11, m.C12,
@@ -115,9 +115,9 @@ class Simulation:
         kernels.force_state_coefficients(self.theta, m.inv_m, m.A, m.B, self.p, self.q)
         want_stretch = "stretch" in self.needs
         want_ext = "node_stretch" in self.needs
-        grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, d.row_ptr, r.D, r.scf, st.xi_x, st.xi_y,
-                                st.length, m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch,
-                                self.stretch, want_ext, self.stretch_max, self.stretch_min)
+        grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, d.row_ptr, r.scf,
+                                st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1],
+                                want_stretch, self.stretch, want_ext, self.stretch_max, self.stretch_min)
         kernels.force(r.slow, d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length,
                       m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch, self.stretch, want_ext,
                       self.stretch_max, self.stretch_min)

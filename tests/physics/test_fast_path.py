@@ -52,14 +52,18 @@ def test_fast_path_is_used_and_partition_is_consistent(body):
     assert len(np.intersect1d(in_run, r.slow)) == 0 and len(in_run) + len(r.slow) == d.n_nodes
     assert r.fast_nodes > 0.3 * d.n_nodes  # the fast path carries the bulk even of a small body
     for a, n, p in zip(r.start, r.length, r.pattern):
+        m = r.NS[p]
         for i in range(a, a + n):
             row = slice(d.row_ptr[i], d.row_ptr[i + 1])
-            assert d.row_ptr[i + 1] - d.row_ptr[i] == S and sim.alive[row].all()
-            assert np.array_equal(d.col[row].astype(np.int64) - i, r.D[p])
+            assert d.row_ptr[i + 1] - d.row_ptr[i] == m and sim.alive[row].all()
+            assert np.array_equal(d.sid[row], r.SID[p][:m])
+            assert np.array_equal(d.col[row].astype(np.int64) - i, r.D[p][:m])
+    partial = [p for p in r.pattern if r.NS[p] < S]
+    assert partial  # bands along the top and bottom edges take the fast path with partial families
     if body == "disc":
         assert len(r.D) > 5  # row lengths change, so offset tables do
     if body == "cracked_plate":  # nodes whose bonds the pre-crack cut are never fast
-        cut = np.unique(np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))[~d.alive0])
+        cut = np.unique(np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))[d.alive0 == 0])
         assert len(cut) and np.isin(cut, r.slow).all()
 
 
