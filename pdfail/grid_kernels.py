@@ -175,3 +175,161 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
             for t in range(n):
                 for c in range(S):
                     rows[t * S + c] = buf[c, t]
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Each pair once. A pair (i, j = i + D[q]) whose stencil entry is in the *upper* half (dy > 0, or dy = 0 and
+# dx > 0) is evaluated by i's run and added to both ends: j's share is scattered into the global sums, times
+# h_j (1 for nodes of active runs, 0 for nodes the CSR kernels handle, which sum their own pairs). A lower
+# pair of i is evaluated by i's run only when j is not a run node (h_j = 0), and only over the range
+# [zlo, zhi) of the run's nodes that contains all such j for that stencil position (pdfail.runs). The scatter reaches
+# at most R rows up, so bands of R grid rows of one parity never write the same node: bands of parity 0 run
+# in parallel, then bands of parity 1. Within a band runs are taken in order, so the summation order is
+# fixed whatever the thread count.
+# ---------------------------------------------------------------------------------------------------------
+
+@nb.njit(**_opts)
+def dilatation_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, SID, D, upper, h, s_xi_x,
+                     s_xi_y, s_len, s_wv, ux, uy, A):
+    """Add sum_j omega |xi| e beta V (REFERENCE §2) of every pair to A of both its run nodes."""
+    nb_ = len(band_ptr) - 1
+    for bb in nb.prange((nb_ - parity + 1) // 2):
+        b = parity + 2 * bb
+        for r in range(band_ptr[b], band_ptr[b + 1]):
+            if not active[r]:
+                continue
+            i0 = start[r]
+            n = length[r]
+            P = pattern[r]
+            uxi = ux[i0:i0 + n]
+            uyi = uy[i0:i0 + n]
+            acc = np.zeros(n)
+            for c in range(NS[P]):
+                s = SID[P, c]
+                up = upper[s]
+                if not up and zhi[r, c] == 0:
+                    continue
+                j0 = i0 + D[P, c]
+                uxj = ux[j0:j0 + n]
+                uyj = uy[j0:j0 + n]
+                hj = h[j0:j0 + n]
+                xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
+                wL = s_wv[s] * L
+                if up:
+                    Aj = A[j0:j0 + n]
+                    for t in range(n):
+                        yx = xx + (uxj[t] - uxi[t])
+                        yy = xy + (uyj[t] - uyi[t])
+                        v = wL * (math.sqrt(yx * yx + yy * yy) - L)
+                        acc[t] += v
+                        Aj[t] += v * hj[t]
+                else:  # lower pair, kept only where j is not a run node
+                    for t in range(zlo[r, c], zhi[r, c]):
+                        yx = xx + (uxj[t] - uxi[t])
+                        yy = xy + (uyj[t] - uyi[t])
+                        acc[t] += (1.0 - hj[t]) * wL * (math.sqrt(yx * yx + yy * yy) - L)
+            for t in range(n):
+                A[i0 + t] += acc[t]
+
+
+@nb.njit(**_opts)
+def finish_dilatation(start, length, active, inv_m, two_f, A, theta):
+    """theta_i = (2f/m_i) A_i (REFERENCE §2) on the nodes of the active runs."""
+    for r in nb.prange(len(start)):
+        if not active[r]:
+            continue
+        for i in range(start[r], start[r] + length[r]):
+            theta[i] = two_f * inv_m[i] * A[i]
+
+
+@nb.njit(**_opts)
+def force_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, SID, D, upper, h, scf, s_xi_x,
+                s_xi_y, s_len, s_wv, ux, uy, p, q, fx, fy, want_extremes, smax, smin):
+    """Add the pair force (t_ij + t_ji) M_ij beta V (REFERENCE §2) of every pair to node i and its opposite to
+    node j (times the runs' uniform surface-correction factor), and fold its stretch into both ends'
+    extremes. fx, fy (and smax, smin) of run nodes must be zero on entry."""
+    nb_ = len(band_ptr) - 1
+    for bb in nb.prange((nb_ - parity + 1) // 2):
+        b = parity + 2 * bb
+        for r in range(band_ptr[b], band_ptr[b + 1]):
+            if not active[r]:
+                continue
+            i0 = start[r]
+            n = length[r]
+            P = pattern[r]
+            uxi = ux[i0:i0 + n]
+            uyi = uy[i0:i0 + n]
+            pi = p[i0:i0 + n]
+            qi = q[i0:i0 + n]
+            ax = np.zeros(n)
+            ay = np.zeros(n)
+            hi = np.zeros(n)
+            lo = np.zeros(n)
+            for c in range(NS[P]):
+                s = SID[P, c]
+                up = upper[s]
+                if not up and zhi[r, c] == 0:
+                    continue
+                j0 = i0 + D[P, c]
+                uxj = ux[j0:j0 + n]
+                uyj = uy[j0:j0 + n]
+                pj = p[j0:j0 + n]
+                qj = q[j0:j0 + n]
+                hj = h[j0:j0 + n]
+                xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
+                w = s_wv[s] * scf
+                inv_L = 1.0 / L
+                if up:
+                    fxj = fx[j0:j0 + n]
+                    fyj = fy[j0:j0 + n]
+                    if want_extremes:
+                        sxj = smax[j0:j0 + n]
+                        snj = smin[j0:j0 + n]
+                        for t in range(n):
+                            yx = xx + (uxj[t] - uxi[t])
+                            yy = xy + (uyj[t] - uyi[t])
+                            r2 = yx * yx + yy * yy
+                            inv_l = 1.0 / math.sqrt(r2)
+                            e = r2 * inv_l - L
+                            T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                            ax[t] += T * yx
+                            ay[t] += T * yy
+                            fxj[t] -= T * yx * hj[t]
+                            fyj[t] -= T * yy * hj[t]
+                            st = e * inv_L
+                            hi[t] = max(hi[t], st)
+                            lo[t] = min(lo[t], st)
+                            sxj[t] = max(sxj[t], st * hj[t])
+                            snj[t] = min(snj[t], st * hj[t])
+                    else:
+                        for t in range(n):
+                            yx = xx + (uxj[t] - uxi[t])
+                            yy = xy + (uyj[t] - uyi[t])
+                            r2 = yx * yx + yy * yy
+                            inv_l = 1.0 / math.sqrt(r2)
+                            e = r2 * inv_l - L
+                            T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                            ax[t] += T * yx
+                            ay[t] += T * yy
+                            fxj[t] -= T * yx * hj[t]
+                            fyj[t] -= T * yy * hj[t]
+                else:  # lower pair, kept only where j is not a run node
+                    for t in range(zlo[r, c], zhi[r, c]):
+                        yx = xx + (uxj[t] - uxi[t])
+                        yy = xy + (uyj[t] - uyi[t])
+                        r2 = yx * yx + yy * yy
+                        inv_l = 1.0 / math.sqrt(r2)
+                        e = r2 * inv_l - L
+                        T = (1.0 - hj[t]) * w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
+                        ax[t] += T * yx
+                        ay[t] += T * yy
+                        if want_extremes:
+                            hi[t] = max(hi[t], e * inv_L)
+                            lo[t] = min(lo[t], e * inv_L)
+            for t in range(n):
+                fx[i0 + t] += ax[t]
+                fy[i0 + t] += ay[t]
+            if want_extremes:
+                for t in range(n):
+                    smax[i0 + t] = max(smax[i0 + t], hi[t])
+                    smin[i0 + t] = min(smin[i0 + t], lo[t])

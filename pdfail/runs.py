@@ -13,6 +13,8 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .discretization import bonds_of
+
 #: nodes per run: short enough that a breaking bond sends few nodes to the slow path, long enough to vectorise
 RUN_LENGTH = 64
 
@@ -38,7 +40,7 @@ def _same_shape(i, j, row_ptr, col, sid):
 
 
 @nb.njit(cache=True)
-def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, run_length):
+def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, run_length, gy):
     """Sequential scan: (run start, length, pattern; pattern tables: row length, stencil ids, offsets;
     node -> run). A node starts a run only when the next node has the same row shape, so the lone nodes of
     a left or right boundary band do not use up patterns."""
@@ -57,15 +59,16 @@ def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, run_length):
     for i in range(n):
         if row_ptr[i + 1] == row_ptr[i] or not _intact(i, row_ptr, alive, scf, use_scf, scf_ref):
             continue
-        if R > 0 and last == i - 1 and length[R - 1] < run_length and _same_shape(last, i, row_ptr, col, sid):
+        cont = R > 0 and last == i - 1 and gy[last] == gy[i] and _same_shape(last, i, row_ptr, col, sid)
+        if cont and length[R - 1] < run_length:
             length[R - 1] += 1
-        elif R > 0 and last == i - 1 and _same_shape(last, i, row_ptr, col, sid):
+        elif cont:
             start[R] = i  # a full run ends: the next one continues the pattern
             length[R] = 1
             pattern[R] = pattern[R - 1]
             R += 1
-        elif i + 1 < n and _same_shape(i, i + 1, row_ptr, col, sid) and _intact(i + 1, row_ptr, alive, scf,
-                                                                                    use_scf, scf_ref):
+        elif (i + 1 < n and gy[i + 1] == gy[i] and _same_shape(i, i + 1, row_ptr, col, sid)
+              and _intact(i + 1, row_ptr, alive, scf, use_scf, scf_ref)):
             cur = -1
             if P > 0:  # reuse the last pattern when it fits (the interior after a band row, say)
                 a = row_ptr[i]
@@ -107,6 +110,30 @@ def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, run_length):
             D[:P].copy(), node_run)
 
 
+@nb.njit(cache=True)
+def _update_open(runs, start, length, pattern, NS, SID, D, upper, h, zlo, zhi):
+    """For each listed run r and each lower-half stencil position c: [zlo, zhi) is the smallest range of the
+    run's nodes whose neighbour through c is not a run node (h = 0); empty (0, 0) when there is none. Only
+    those lower pairs are evaluated from the run's side (grid_kernels.*_pairs)."""
+    for t in range(len(runs)):
+        r = runs[t]
+        P = pattern[r]
+        for c in range(NS[P]):
+            lo = 0
+            hi = 0
+            if not upper[SID[P, c]]:
+                j0 = start[r] + D[P, c]
+                lo = length[r]
+                for u in range(length[r]):
+                    if h[j0 + u] == 0.0:
+                        lo = min(lo, u)
+                        hi = u + 1
+                if hi == 0:
+                    lo = 0
+            zlo[r, c] = lo
+            zhi[r, c] = hi
+
+
 class Runs:
     """The fast-path partition of a model's nodes and its state (which runs are still intact)."""
 
@@ -125,7 +152,7 @@ class Runs:
         if self.enabled:
             (self.start, self.length, self.pattern, self.NS, self.SID, self.D,
              self.node_run) = _classify(d.row_ptr, d.col, d.sid, alive, m.scf, m.use_scf, np.float32(scf_ref), S,
-                                        RUN_LENGTH)
+                                        RUN_LENGTH, np.ascontiguousarray(d.grid[:, 1]))
         else:
             self.start = np.zeros(0, np.int64)
             self.length = np.zeros(0, np.int64)
@@ -137,6 +164,18 @@ class Runs:
         self.scf = scf_ref
         self.active = np.ones(len(self.start), np.uint8)
         self.slow = np.flatnonzero(self.node_run < 0).astype(np.int64)
+        # each pair once (grid_kernels.*_pairs): upper half of the stencil, run-node flags, open lower pairs, bands
+        off = d.stencil.offsets
+        self.upper = ((off[:, 1] > 0) | ((off[:, 1] == 0) & (off[:, 0] > 0))).astype(np.uint8)
+        self.h = (self.node_run >= 0).astype(np.float64)
+        self.zlo = np.zeros((len(self.start), S), np.int32)
+        self.zhi = np.zeros((len(self.start), S), np.int32)
+        _update_open(np.arange(len(self.start)), self.start, self.length, self.pattern, self.NS, self.SID, self.D,
+                     self.upper, self.h, self.zlo, self.zhi)
+        R = max(1, int(d.stencil.radius))
+        band = d.grid[self.start, 1].astype(np.int64) // R if len(self.start) else np.zeros(0, np.int64)
+        n_bands = int(band[-1]) + 1 if len(band) else 0
+        self.band_ptr = np.searchsorted(band, np.arange(n_bands + 1)).astype(np.int64)
 
     @property
     def fast_nodes(self) -> int:
@@ -153,3 +192,11 @@ class Runs:
         self.active[r] = 0
         moved = np.concatenate([np.arange(self.start[k], self.start[k] + self.length[k]) for k in r])
         self.slow = np.sort(np.concatenate([self.slow, moved]))
+        self.h[moved] = 0.0
+        d = self.model.disc  # runs that have a moved node as a neighbour now have lower pairs to evaluate
+        bonds, _ = bonds_of(moved, d.row_ptr)
+        near = self.node_run[d.col[bonds]]
+        near = np.unique(near[near >= 0])
+        near = near[self.active[near] == 1]
+        _update_open(near, self.start, self.length, self.pattern, self.NS, self.SID, self.D, self.upper, self.h,
+                     self.zlo, self.zhi)

@@ -22,7 +22,10 @@ from .runs import Runs
 
 
 class Simulation:
-    """One run of a model with a loading and (optionally) a failure criterion."""
+    """One run of a model with a loading and (optionally) a failure criterion.
+
+    ``fast_path=False`` sends every node through the CSR kernels instead of the structured-grid runs of
+    :mod:`pdfail.runs` (same results to rounding; for tests and comparisons)."""
 
     def __init__(self, model: Model, loading: Loading | None = None, criterion: FailureCriterion | None = None, *,
                  dt: float, damping: float = 0.0, extra_fields: frozenset[str] = frozenset(),
@@ -94,17 +97,19 @@ class Simulation:
     def compute_forces(self) -> None:
         """Dilatation (fused with F-bar and stress when needed), then pair forces (and stretch), then bond work.
 
-        Nodes of intact runs take the structured-grid kernels, all others the CSR kernels (same sums)."""
+        Nodes of intact runs take the structured-grid kernels: forces (and, without stress, the dilatation)
+        each pair once unless the per-bond ``stretch`` field is wanted. All other nodes take the CSR kernels
+        (same sums, each pair from both ends)."""
         m, d, r = self.model, self.model.disc, self.runs
         st = d.stencil
         ux, uy = self.u
         want_stress = self.stress is not None
+        want_stretch = "stretch" in self.needs
+        want_ext = "node_stretch" in self.needs
+        pairs = not want_stretch
         sx, sy, sxy = self.stress if want_stress else (self.theta, self.theta, self.theta)
         kinv = self._kinv if want_stress else np.zeros((1, 3))
         valid = self.stress_valid if want_stress else np.zeros(1, np.uint8)
-        grid_kernels.dilatation_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, st.xi_x, st.xi_y,
-                                     st.length, m.s_wv, ux, uy, m.inv_m, m.two_f, want_stress, kinv, valid, m.C11,
-                                     m.C12, m.material.mu, self.theta, sx, sy, sxy)
         if want_stress:
             kernels.dilatation_and_stress(r.slow, d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length,
                                           m.s_wv, ux, uy, m.inv_m, m.two_f, kinv, valid, m.C11, m.C12,
@@ -112,19 +117,50 @@ class Simulation:
         else:
             kernels.dilatation(r.slow, d.row_ptr, d.col, d.sid, self.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
                                ux, uy, m.inv_m, m.two_f, self.theta)
+        if pairs and not want_stress:  # with stress, H needs every bond anyway: the full run kernel is faster
+            A = self._pair_sum()
+            for parity in (0, 1):
+                grid_kernels.dilatation_pairs(parity, r.band_ptr, r.start, r.length, r.pattern, r.active, r.zlo,
+                                              r.zhi, r.NS, r.SID, r.D, r.upper, r.h, st.xi_x, st.xi_y, st.length,
+                                              m.s_wv, ux, uy, A)
+            grid_kernels.finish_dilatation(r.start, r.length, r.active, m.inv_m, m.two_f, A, self.theta)
+        else:
+            grid_kernels.dilatation_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, st.xi_x,
+                                         st.xi_y, st.length, m.s_wv, ux, uy, m.inv_m, m.two_f, want_stress, kinv,
+                                         valid, m.C11, m.C12, m.material.mu, self.theta, sx, sy, sxy)
         kernels.force_state_coefficients(self.theta, m.inv_m, m.A, m.B, self.p, self.q)
-        want_stretch = "stretch" in self.needs
-        want_ext = "node_stretch" in self.needs
-        grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, d.row_ptr, r.scf,
-                                st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1],
-                                want_stretch, self.stretch, want_ext, self.stretch_max, self.stretch_min)
+        fx, fy = self.f
+        if pairs:  # run nodes accumulate, so start from zero; the CSR kernel then assigns its own nodes
+            fx.fill(0.0)
+            fy.fill(0.0)
+            if want_ext:
+                self.stretch_max.fill(0.0)
+                self.stretch_min.fill(0.0)
         kernels.force(r.slow, d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y, st.length,
-                      m.s_wv, ux, uy, self.p, self.q, self.f[0], self.f[1], want_stretch, self.stretch, want_ext,
+                      m.s_wv, ux, uy, self.p, self.q, fx, fy, want_stretch, self.stretch, want_ext,
                       self.stretch_max, self.stretch_min)
+        if pairs:
+            for parity in (0, 1):
+                grid_kernels.force_pairs(parity, r.band_ptr, r.start, r.length, r.pattern, r.active, r.zlo, r.zhi,
+                                         r.NS, r.SID, r.D, r.upper, r.h, r.scf, st.xi_x, st.xi_y, st.length, m.s_wv,
+                                         ux, uy, self.p, self.q, fx, fy, want_ext, self.stretch_max,
+                                         self.stretch_min)
+        else:
+            grid_kernels.force_runs(r.start, r.length, r.pattern, r.active, r.NS, r.SID, r.D, d.row_ptr, r.scf,
+                                    st.xi_x, st.xi_y, st.length, m.s_wv, ux, uy, self.p, self.q, fx, fy,
+                                    want_stretch, self.stretch, want_ext, self.stretch_max, self.stretch_min)
         if self.work is not None:
             kernels.accumulate_bond_work(d.row_ptr, d.col, d.sid, self.alive, m.scf, m.use_scf, st.xi_x, st.xi_y,
                                          st.length, m.s_omega, ux, uy, self.p, self.q, self._e_old, self._t_old,
                                          self.work)
+
+    def _pair_sum(self) -> np.ndarray:
+        """The zeroed scratch sum A of the each-pair-once dilatation (grid_kernels.dilatation_pairs)."""
+        if getattr(self, "_A", None) is None:
+            self._A = np.zeros(self.model.n_nodes)
+        else:
+            self._A.fill(0.0)
+        return self._A
 
     def _accelerate(self) -> None:
         inv_rho = 1.0 / self.model.material.rho

@@ -10,6 +10,7 @@ import pytest
 from pdfail import kernels
 from pdfail.geometry import Circle, Difference, Rectangle, Segment
 from pdfail.loads import Constraint, Loading
+from pdfail.runs import _update_open
 from pdfail.solver import Simulation
 from pdfail_plugins.critical_stretch import CriticalStretch
 from pdfail_plugins.mnsc import MNSC
@@ -31,12 +32,11 @@ def smooth_field(model, seed=0):
     return ux, uy
 
 
-def pair(model, criterion_cls, params):
+def pair(model, criterion_cls, params, extra=frozenset()):
     sims = []
     for fast in (False, True):
         crit = criterion_cls(params) if criterion_cls else None
-        sims.append(Simulation(model, None, crit, dt=0.7 * model.stable_dt(), fast_path=fast,
-                               extra_fields=frozenset({"stretch"})))
+        sims.append(Simulation(model, None, crit, dt=0.7 * model.stable_dt(), fast_path=fast, extra_fields=extra))
     return sims
 
 
@@ -68,11 +68,15 @@ def test_fast_path_is_used_and_partition_is_consistent(body):
 
 
 @pytest.mark.parametrize("body", sorted(BODIES))
-@pytest.mark.parametrize("needs", ["stress", "stretch"])
+@pytest.mark.parametrize("needs", ["stress", "node_stretch", "stretch"])
 def test_fast_path_matches_csr_kernels(body, needs):
+    """'stress' and 'node_stretch' take the each-pair-once kernels, 'stretch' the per-bond run kernels."""
     model = plate(m=3.0, **BODIES[body])
-    crit, params = (MNSC, {"sigma_t": 1e12}) if needs == "stress" else (CriticalStretch, {"s0": 1.0})
-    slow, fast = pair(model, crit, params)
+    if needs == "stress":
+        slow, fast = pair(model, MNSC, {"sigma_t": 1e12})
+    else:
+        extra = frozenset({"stretch"}) if needs == "stretch" else frozenset()
+        slow, fast = pair(model, CriticalStretch, {"s0": 1.0}, extra)
     ux, uy = smooth_field(model)
     for sim in (slow, fast):
         sim.set_displacement(ux, uy)
@@ -80,15 +84,16 @@ def test_fast_path_matches_csr_kernels(body, needs):
     scale = np.abs(slow.f).max()
     assert np.abs(fast.f - slow.f).max() <= 1e-12 * scale
     assert np.abs(fast.theta - slow.theta).max() <= 1e-12 * np.abs(slow.theta).max()
+    assert abs(fast.f.sum(axis=1)).max() <= 1e-12 * scale * model.n_nodes  # momentum: forces are antisymmetric
     if needs == "stress":
         assert np.abs(fast.stress - slow.stress).max() <= 1e-12 * np.abs(slow.stress).max()
-    else:  # critical_stretch: node extremes, on-demand rows, and the float32 per-bond field all agree
+    elif needs == "stretch":
         assert np.abs(fast.stretch - slow.stretch).max() <= 1e-6 * np.abs(slow.stretch).max()  # float32 storage
+    else:  # node extremes agree with the on-demand rows
         for sim in (slow, fast):
             d = sim.model.disc
             offsets, values = sim.row_stretch(np.arange(d.n_nodes))
             assert np.array_equal(offsets, d.row_ptr)
-            assert np.abs(values - slow.stretch).max() <= 1e-6 * np.abs(values).max()
             rows = np.split(values, d.row_ptr[1:-1])
             hi = np.array([max(0.0, r.max()) for r in rows])
             lo = np.array([min(0.0, r.min()) for r in rows])
@@ -111,7 +116,17 @@ def growing_crack(fast, criterion="critical_stretch"):
 def test_growing_crack_same_with_and_without_fast_path(criterion):
     slow, fast = growing_crack(False, criterion), growing_crack(True, criterion)
     assert slow.broken_pairs > 20  # the crack grew, so runs left the fast path during the run
-    assert fast.runs.active.sum() < len(fast.runs.active)
+    r = fast.runs
+    assert r.active.sum() < len(r.active)
+    # the incrementally kept flags equal a fresh computation: h marks nodes of active runs, the open ranges
+    # of lower pairs are exact
+    in_active = (r.node_run >= 0) & (r.active[np.maximum(r.node_run, 0)] == 1)
+    assert np.array_equal(r.h == 1.0, in_active)
+    lo, hi = np.zeros_like(r.zlo), np.zeros_like(r.zhi)
+    _update_open(np.arange(len(r.start)), r.start, r.length, r.pattern, r.NS, r.SID, r.D, r.upper, r.h, lo, hi)
+    act = r.active == 1
+    assert np.array_equal(lo[act], r.zlo[act]) and np.array_equal(hi[act], r.zhi[act])
+    assert (hi[act] > 0).any()  # some lower pairs are evaluated from the run's side (next to the crack)
     assert fast.broken_pairs == slow.broken_pairs and np.array_equal(fast.alive, slow.alive)
     assert np.abs(fast.u - slow.u).max() <= 1e-9 * np.abs(slow.u).max()
 
