@@ -148,7 +148,11 @@ class Runs:
         S = len(d.stencil.length)
         n = d.n_nodes
         full = np.flatnonzero(np.diff(d.row_ptr) == S)
-        scf_ref = float(m.scf[d.row_ptr[full[len(full) // 2]]]) if (len(full) and m.use_scf) else 1.0
+        scf_ref = 1.0
+        if len(full) and m.use_scf:  # the interior factor: that of the full-family node nearest the centre
+            centre = 0.5 * (d.x.min(axis=0) + d.x.max(axis=0))
+            ref = full[np.argmin(((d.x[full] - centre) ** 2).sum(axis=1))]
+            scf_ref = float(m.scf[d.row_ptr[ref]])
         if self.enabled:
             (self.start, self.length, self.pattern, self.NS, self.SID, self.D,
              self.node_run) = _classify(d.row_ptr, d.col, d.sid, alive, m.scf, m.use_scf, np.float32(scf_ref), S,

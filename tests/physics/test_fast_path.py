@@ -147,3 +147,20 @@ def test_set_alive_rebuilds_the_partition():
 def test_true_indices_is_flatnonzero(n, density):
     mask = np.random.default_rng(n).random(n) < density
     assert np.array_equal(kernels.true_indices(mask, 64), np.flatnonzero(mask))
+
+
+def test_fast_path_with_surface_correction_matches_csr_kernels():
+    """With surface correction only nodes whose bonds all carry the interior factor are fast, and the run
+    kernels apply that factor: same forces as the CSR kernels, which read it per bond."""
+    from pdfail.discretization import discretize
+    from pdfail.model import build_model
+    from tests.helpers import PMMA
+
+    model = build_model(discretize(Rectangle(0.0, 0.0, 0.05, 0.04), 1e-3, 3e-3, 5e-3), PMMA, surface_correction=True)
+    slow, fast = pair(model, CriticalStretch, {"s0": 1.0})
+    assert fast.runs.fast_nodes > 0 and fast.runs.scf != 1.0  # the interior factor is not 1 (discrete LPS)
+    ux, uy = smooth_field(model)
+    for sim in (slow, fast):
+        sim.set_displacement(ux, uy)
+        sim.compute_forces()
+    assert np.abs(fast.f - slow.f).max() <= 1e-12 * np.abs(slow.f).max()
