@@ -17,9 +17,30 @@ import math
 import numba as nb
 import numpy as np
 
-from .kernels import _fm
+from .kernels import _fm, stress_from_h
 
 _opts = dict(parallel=True, cache=True, fastmath=_fm, nogil=True)
+
+
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _pair(xx, xy, L, w, dux, duy, psum, qsum):
+    """(fx, fy, e) of one pair: Y = xi + (u_j - u_i), e = |Y| - |xi|, force w ((p_i + p_j)|xi| + (q_i + q_j) e) M
+    with M = Y/|Y| (REFERENCE §2); one reciprocal square root gives |Y| and M."""
+    yx = xx + dux
+    yy = xy + duy
+    r2 = yx * yx + yy * yy
+    inv_l = 1.0 / math.sqrt(r2)
+    e = r2 * inv_l - L
+    T = w * (psum * L + qsum * e) * inv_l
+    return T * yx, T * yy, e
+
+
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def _extension(xx, xy, L, dux, duy):
+    """e = |xi + (u_j - u_i)| - |xi| (REFERENCE §1)."""
+    yx = xx + dux
+    yy = xy + duy
+    return math.sqrt(yx * yx + yy * yy) - L
 
 
 @nb.njit(**_opts)
@@ -55,28 +76,14 @@ def dilatation_runs(start, length, pattern, active, NS, SID, D, s_xi_x, s_xi_y, 
                 for t in range(n):
                     ex = uxj[t] - uxi[t]
                     ey = uyj[t] - uyi[t]
-                    yx = xx + ex
-                    yy = xy + ey
-                    acc[t] += wL * (math.sqrt(yx * yx + yy * yy) - L)
+                    acc[t] += wL * _extension(xx, xy, L, ex, ey)
                     hxx[t] += ex * wx
                     hxy[t] += ex * wy
                     hyx[t] += ey * wx
                     hyy[t] += ey * wy
             for t in range(n):
                 i = i0 + t
-                if not valid[i]:
-                    sxx[i] = 0.0
-                    syy[i] = 0.0
-                    sxy[i] = 0.0
-                    continue
-                kx, kc, ky = kinv[i, 0], kinv[i, 1], kinv[i, 2]
-                gxx = hxx[t] * kx + hxy[t] * kc
-                gxy = hxx[t] * kc + hxy[t] * ky
-                gyx = hyx[t] * kx + hyy[t] * kc
-                gyy = hyx[t] * kc + hyy[t] * ky
-                sxx[i] = C11 * gxx + C12 * gyy
-                syy[i] = C12 * gxx + C11 * gyy
-                sxy[i] = G * (gxy + gyx)
+                sxx[i], syy[i], sxy[i] = stress_from_h(hxx[t], hxy[t], hyx[t], hyy[t], kinv, i, valid, C11, C12, G)
         else:
             for c in range(S):
                 j0 = i0 + Dr[c]
@@ -86,9 +93,7 @@ def dilatation_runs(start, length, pattern, active, NS, SID, D, s_xi_x, s_xi_y, 
                 xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
                 wL = s_wv[s] * L
                 for t in range(n):
-                    yx = xx + (uxj[t] - uxi[t])
-                    yy = xy + (uyj[t] - uyi[t])
-                    acc[t] += wL * (math.sqrt(yx * yx + yy * yy) - L)
+                    acc[t] += wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
         for t in range(n):
             theta[i0 + t] = two_f * inv_m[i0 + t] * acc[t]
 
@@ -131,40 +136,25 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
                 bs = buf[c]
                 inv_L = 1.0 / L
                 for t in range(n):
-                    yx = xx + (uxj[t] - uxi[t])
-                    yy = xy + (uyj[t] - uyi[t])
-                    r2 = yx * yx + yy * yy
-                    inv_l = 1.0 / math.sqrt(r2)
-                    e = r2 * inv_l - L
-                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                    ax[t] += T * yx
-                    ay[t] += T * yy
+                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    ax[t] += gx
+                    ay[t] += gy
                     bs[t] = e * inv_L
                     hi[t] = max(hi[t], e * inv_L)
                     lo[t] = min(lo[t], e * inv_L)
             elif want_extremes:
                 inv_L = 1.0 / L
                 for t in range(n):
-                    yx = xx + (uxj[t] - uxi[t])
-                    yy = xy + (uyj[t] - uyi[t])
-                    r2 = yx * yx + yy * yy
-                    inv_l = 1.0 / math.sqrt(r2)
-                    e = r2 * inv_l - L
-                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                    ax[t] += T * yx
-                    ay[t] += T * yy
+                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    ax[t] += gx
+                    ay[t] += gy
                     hi[t] = max(hi[t], e * inv_L)
                     lo[t] = min(lo[t], e * inv_L)
             else:
                 for t in range(n):
-                    yx = xx + (uxj[t] - uxi[t])
-                    yy = xy + (uyj[t] - uyi[t])
-                    r2 = yx * yx + yy * yy
-                    inv_l = 1.0 / math.sqrt(r2)
-                    e = r2 * inv_l - L
-                    T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                    ax[t] += T * yx
-                    ay[t] += T * yy
+                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    ax[t] += gx
+                    ay[t] += gy
         fx[i0:i0 + n] = ax
         fy[i0:i0 + n] = ay
         if want_extremes:
@@ -182,9 +172,9 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
 # dx > 0) is evaluated by i's run and added to both ends: j's share is scattered into the global sums, times
 # h_j (1 for nodes of active runs, 0 for nodes the CSR kernels handle, which sum their own pairs). A lower
 # pair of i is evaluated by i's run only when j is not a run node (h_j = 0), and only over the range
-# [zlo, zhi) of the run's nodes that contains all such j for that stencil position (pdfail.runs). The scatter reaches
-# at most R rows up, so bands of R grid rows of one parity never write the same node: bands of parity 0 run
-# in parallel, then bands of parity 1. Within a band runs are taken in order, so the summation order is
+# [zlo, zhi) of the run's nodes that contains all such j for that stencil position (pdfail.runs). The
+# scatter reaches at most R rows up, so bands of R grid rows of one parity never write the same node: bands
+# of parity 0 run in parallel, then bands of parity 1. Within a band runs are taken in order, so the summation order is
 # fixed whatever the thread count.
 # ---------------------------------------------------------------------------------------------------------
 
@@ -218,16 +208,12 @@ def dilatation_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi,
                 if up:
                     Aj = A[j0:j0 + n]
                     for t in range(n):
-                        yx = xx + (uxj[t] - uxi[t])
-                        yy = xy + (uyj[t] - uyi[t])
-                        v = wL * (math.sqrt(yx * yx + yy * yy) - L)
+                        v = wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
                         acc[t] += v
                         Aj[t] += v * hj[t]
                 else:  # lower pair, kept only where j is not a run node
                     for t in range(zlo[r, c], zhi[r, c]):
-                        yx = xx + (uxj[t] - uxi[t])
-                        yy = xy + (uyj[t] - uyi[t])
-                        acc[t] += (1.0 - hj[t]) * wL * (math.sqrt(yx * yx + yy * yy) - L)
+                        acc[t] += (1.0 - hj[t]) * wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
             for t in range(n):
                 A[i0 + t] += acc[t]
 
@@ -286,16 +272,12 @@ def force_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, 
                         sxj = smax[j0:j0 + n]
                         snj = smin[j0:j0 + n]
                         for t in range(n):
-                            yx = xx + (uxj[t] - uxi[t])
-                            yy = xy + (uyj[t] - uyi[t])
-                            r2 = yx * yx + yy * yy
-                            inv_l = 1.0 / math.sqrt(r2)
-                            e = r2 * inv_l - L
-                            T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                            ax[t] += T * yx
-                            ay[t] += T * yy
-                            fxj[t] -= T * yx * hj[t]
-                            fyj[t] -= T * yy * hj[t]
+                            gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                              qi[t] + qj[t])
+                            ax[t] += gx
+                            ay[t] += gy
+                            fxj[t] -= gx * hj[t]
+                            fyj[t] -= gy * hj[t]
                             st = e * inv_L
                             hi[t] = max(hi[t], st)
                             lo[t] = min(lo[t], st)
@@ -303,26 +285,19 @@ def force_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, 
                             snj[t] = min(snj[t], st * hj[t])
                     else:
                         for t in range(n):
-                            yx = xx + (uxj[t] - uxi[t])
-                            yy = xy + (uyj[t] - uyi[t])
-                            r2 = yx * yx + yy * yy
-                            inv_l = 1.0 / math.sqrt(r2)
-                            e = r2 * inv_l - L
-                            T = w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                            ax[t] += T * yx
-                            ay[t] += T * yy
-                            fxj[t] -= T * yx * hj[t]
-                            fyj[t] -= T * yy * hj[t]
+                            gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                              qi[t] + qj[t])
+                            ax[t] += gx
+                            ay[t] += gy
+                            fxj[t] -= gx * hj[t]
+                            fyj[t] -= gy * hj[t]
                 else:  # lower pair, kept only where j is not a run node
                     for t in range(zlo[r, c], zhi[r, c]):
-                        yx = xx + (uxj[t] - uxi[t])
-                        yy = xy + (uyj[t] - uyi[t])
-                        r2 = yx * yx + yy * yy
-                        inv_l = 1.0 / math.sqrt(r2)
-                        e = r2 * inv_l - L
-                        T = (1.0 - hj[t]) * w * ((pi[t] + pj[t]) * L + (qi[t] + qj[t]) * e) * inv_l
-                        ax[t] += T * yx
-                        ay[t] += T * yy
+                        gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                          qi[t] + qj[t])
+                        g = 1.0 - hj[t]
+                        ax[t] += g * gx
+                        ay[t] += g * gy
                         if want_extremes:
                             hi[t] = max(hi[t], e * inv_L)
                             lo[t] = min(lo[t], e * inv_L)

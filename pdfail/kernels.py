@@ -97,6 +97,20 @@ def inverse_shape_tensor(row_ptr, sid, alive, s_xi_x, s_xi_y, s_wv, rcond_min, n
         valid[i] = 1 if ok else 0
 
 
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def stress_from_h(hxx, hxy, hyx, hyy, kinv, i, valid, C11, C12, G):
+    """(sxx, syy, sxy) of node i from H and the cached K^-1: F - I = H K^-1, small-strain Hooke stress
+    (paper eqs. 10-13, REFERENCE §3); zeros where valid[i] = 0."""
+    if not valid[i]:
+        return 0.0, 0.0, 0.0
+    kx, kc, ky = kinv[i, 0], kinv[i, 1], kinv[i, 2]
+    gxx = hxx * kx + hxy * kc
+    gxy = hxx * kc + hxy * ky
+    gyx = hyx * kx + hyy * kc
+    gyy = hyx * kc + hyy * ky
+    return C11 * gxx + C12 * gyy, C12 * gxx + C11 * gyy, G * (gxy + gyx)
+
+
 @nb.njit(**_opts)
 def dilatation_and_stress(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f,
                           kinv, valid, C11, C12, G, theta, sxx, syy, sxy):
@@ -137,19 +151,7 @@ def dilatation_and_stress(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len
             hyx += ey * wx
             hyy += ey * wy
         theta[i] = two_f * inv_m[i] * acc
-        if not valid[i]:
-            sxx[i] = 0.0
-            syy[i] = 0.0
-            sxy[i] = 0.0
-            continue
-        kx, kc, ky = kinv[i, 0], kinv[i, 1], kinv[i, 2]
-        gxx = hxx * kx + hxy * kc
-        gxy = hxx * kc + hxy * ky
-        gyx = hyx * kx + hyy * kc
-        gyy = hyx * kc + hyy * ky
-        sxx[i] = C11 * gxx + C12 * gyy
-        syy[i] = C12 * gxx + C11 * gyy
-        sxy[i] = G * (gxy + gyx)
+        sxx[i], syy[i], sxy[i] = stress_from_h(hxx, hxy, hyx, hyy, kinv, i, valid, C11, C12, G)
 
 
 @nb.njit(**_opts)
