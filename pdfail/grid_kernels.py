@@ -17,30 +17,9 @@ import math
 import numba as nb
 import numpy as np
 
-from .kernels import _fm, stress_from_h
+from .kernels import _fm, extension, pair_terms, stress_from_h
 
 _opts = dict(parallel=True, cache=True, fastmath=_fm, nogil=True)
-
-
-@nb.njit(cache=True, inline="always", fastmath=_fm)
-def _pair(xx, xy, L, w, dux, duy, psum, qsum):
-    """(fx, fy, e) of one pair: Y = xi + (u_j - u_i), e = |Y| - |xi|, force w ((p_i + p_j)|xi| + (q_i + q_j) e) M
-    with M = Y/|Y| (REFERENCE §2); one reciprocal square root gives |Y| and M."""
-    yx = xx + dux
-    yy = xy + duy
-    r2 = yx * yx + yy * yy
-    inv_l = 1.0 / math.sqrt(r2)
-    e = r2 * inv_l - L
-    T = w * (psum * L + qsum * e) * inv_l
-    return T * yx, T * yy, e
-
-
-@nb.njit(cache=True, inline="always", fastmath=_fm)
-def _extension(xx, xy, L, dux, duy):
-    """e = |xi + (u_j - u_i)| - |xi| (REFERENCE §1)."""
-    yx = xx + dux
-    yy = xy + duy
-    return math.sqrt(yx * yx + yy * yy) - L
 
 
 @nb.njit(**_opts)
@@ -76,7 +55,7 @@ def dilatation_runs(start, length, pattern, active, NS, SID, D, s_xi_x, s_xi_y, 
                 for t in range(n):
                     ex = uxj[t] - uxi[t]
                     ey = uyj[t] - uyi[t]
-                    acc[t] += wL * _extension(xx, xy, L, ex, ey)
+                    acc[t] += wL * extension(xx, xy, L, ex, ey)
                     hxx[t] += ex * wx
                     hxy[t] += ex * wy
                     hyx[t] += ey * wx
@@ -93,7 +72,7 @@ def dilatation_runs(start, length, pattern, active, NS, SID, D, s_xi_x, s_xi_y, 
                 xx, xy, L = s_xi_x[s], s_xi_y[s], s_len[s]
                 wL = s_wv[s] * L
                 for t in range(n):
-                    acc[t] += wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
+                    acc[t] += wL * extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
         for t in range(n):
             theta[i0 + t] = two_f * inv_m[i0 + t] * acc[t]
 
@@ -136,7 +115,8 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
                 bs = buf[c]
                 inv_L = 1.0 / L
                 for t in range(n):
-                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                           qi[t] + qj[t])
                     ax[t] += gx
                     ay[t] += gy
                     bs[t] = e * inv_L
@@ -145,14 +125,16 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
             elif want_extremes:
                 inv_L = 1.0 / L
                 for t in range(n):
-                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                           qi[t] + qj[t])
                     ax[t] += gx
                     ay[t] += gy
                     hi[t] = max(hi[t], e * inv_L)
                     lo[t] = min(lo[t], e * inv_L)
             else:
                 for t in range(n):
-                    gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t], qi[t] + qj[t])
+                    gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                           qi[t] + qj[t])
                     ax[t] += gx
                     ay[t] += gy
         fx[i0:i0 + n] = ax
@@ -174,8 +156,8 @@ def force_runs(start, length, pattern, active, NS, SID, D, row_ptr, scf, s_xi_x,
 # pair of i is evaluated by i's run only when j is not a run node (h_j = 0), and only over the range
 # [zlo, zhi) of the run's nodes that contains all such j for that stencil position (pdfail.runs). The
 # scatter reaches at most R rows up, so bands of R grid rows of one parity never write the same node: bands
-# of parity 0 run in parallel, then bands of parity 1. Within a band runs are taken in order, so the summation order is
-# fixed whatever the thread count.
+# of parity 0 run in parallel, then bands of parity 1. Within a band runs are taken in order, so the
+# summation order is fixed whatever the thread count.
 # ---------------------------------------------------------------------------------------------------------
 
 @nb.njit(**_opts)
@@ -208,12 +190,12 @@ def dilatation_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi,
                 if up:
                     Aj = A[j0:j0 + n]
                     for t in range(n):
-                        v = wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
+                        v = wL * extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
                         acc[t] += v
                         Aj[t] += v * hj[t]
                 else:  # lower pair, kept only where j is not a run node
                     for t in range(zlo[r, c], zhi[r, c]):
-                        acc[t] += (1.0 - hj[t]) * wL * _extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
+                        acc[t] += (1.0 - hj[t]) * wL * extension(xx, xy, L, uxj[t] - uxi[t], uyj[t] - uyi[t])
             for t in range(n):
                 A[i0 + t] += acc[t]
 
@@ -272,8 +254,8 @@ def force_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, 
                         sxj = smax[j0:j0 + n]
                         snj = smin[j0:j0 + n]
                         for t in range(n):
-                            gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
-                                              qi[t] + qj[t])
+                            gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                                   qi[t] + qj[t])
                             ax[t] += gx
                             ay[t] += gy
                             fxj[t] -= gx * hj[t]
@@ -285,16 +267,16 @@ def force_pairs(parity, band_ptr, start, length, pattern, active, zlo, zhi, NS, 
                             snj[t] = min(snj[t], st * hj[t])
                     else:
                         for t in range(n):
-                            gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
-                                              qi[t] + qj[t])
+                            gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                                   qi[t] + qj[t])
                             ax[t] += gx
                             ay[t] += gy
                             fxj[t] -= gx * hj[t]
                             fyj[t] -= gy * hj[t]
                 else:  # lower pair, kept only where j is not a run node
                     for t in range(zlo[r, c], zhi[r, c]):
-                        gx, gy, e = _pair(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
-                                          qi[t] + qj[t])
+                        gx, gy, e = pair_terms(xx, xy, L, w, uxj[t] - uxi[t], uyj[t] - uyi[t], pi[t] + pj[t],
+                                               qi[t] + qj[t])
                         g = 1.0 - hj[t]
                         ax[t] += g * gx
                         ay[t] += g * gy

@@ -34,12 +34,25 @@ def weighted_volume(row_ptr, sid, alive, s_wv, s_len, out_m):
 
 
 @nb.njit(cache=True, inline="always", fastmath=_fm)
-def _extension(s, j, uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy):
-    """(Y_x, Y_y, |Y|, e) of the bond with stencil id s to node j."""
-    yx = s_xi_x[s] + (ux[j] - uxi)
-    yy = s_xi_y[s] + (uy[j] - uyi)
-    l = math.sqrt(yx * yx + yy * yy)
-    return yx, yy, l, l - s_len[s]
+def extension(xx, xy, L, dux, duy):
+    """e = |xi + (u_j - u_i)| - |xi| (REFERENCE §1); shared by the CSR and the run kernels."""
+    yx = xx + dux
+    yy = xy + duy
+    return math.sqrt(yx * yx + yy * yy) - L
+
+
+@nb.njit(cache=True, inline="always", fastmath=_fm)
+def pair_terms(xx, xy, L, w, dux, duy, psum, qsum):
+    """(fx, fy, e) of one bond: Y = xi + (u_j - u_i), e = |Y| - |xi|, pair force
+    w ((p_i + p_j)|xi| + (q_i + q_j) e) M with M = Y/|Y| (REFERENCE §2); one reciprocal square root gives |Y|
+    and M. Shared by the CSR and the run kernels."""
+    yx = xx + dux
+    yy = xy + duy
+    r2 = yx * yx + yy * yy
+    inv_l = 1.0 / math.sqrt(r2)
+    e = r2 * inv_l - L
+    T = w * (psum * L + qsum * e) * inv_l
+    return T * yx, T * yy, e
 
 
 @nb.njit(**_opts)
@@ -54,12 +67,14 @@ def dilatation(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux,
         if b - a == S:  # full family: the k-th bond of the row has stencil id k
             for s in range(S):
                 k = a + s
-                yx, yy, l, e = _extension(s, col[k], uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+                j = col[k]
+                e = extension(s_xi_x[s], s_xi_y[s], s_len[s], ux[j] - uxi, uy[j] - uyi)
                 acc += alive[k] * (s_wv[s] * s_len[s]) * e
         else:
             for k in range(a, b):
                 s = sid[k]
-                yx, yy, l, e = _extension(s, col[k], uxi, uyi, s_xi_x, s_xi_y, s_len, ux, uy)
+                j = col[k]
+                e = extension(s_xi_x[s], s_xi_y[s], s_len[s], ux[j] - uxi, uy[j] - uyi)
                 acc += alive[k] * (s_wv[s] * s_len[s]) * e
         theta[i] = two_f * inv_m[i] * acc
 
@@ -205,16 +220,11 @@ def force_state_coefficients(theta, inv_m, A, B, p, q):
 @nb.njit(cache=True, inline="always", fastmath=_fm)
 def _pair_force(k, s, j, uxi, uyi, pi, qi, alive, scf, use_scf, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, p, q):
     """(force x, force y, stretch e/|xi|, 0 if broken) of bond k with stencil id s to node j."""
-    yx = s_xi_x[s] + (ux[j] - uxi)
-    yy = s_xi_y[s] + (uy[j] - uyi)
-    r2 = yx * yx + yy * yy
-    inv_l = 1.0 / math.sqrt(r2)  # one reciprocal square root gives both |Y| and M = Y/|Y|
-    L = s_len[s]
-    e = r2 * inv_l - L
-    T = alive[k] * s_wv[s] * ((pi + p[j]) * L + (qi + q[j]) * e) * inv_l
+    w = alive[k] * s_wv[s]
     if use_scf:
-        T *= scf[k]
-    return T * yx, T * yy, alive[k] * (e / L)
+        w *= scf[k]
+    gx, gy, e = pair_terms(s_xi_x[s], s_xi_y[s], s_len[s], w, ux[j] - uxi, uy[j] - uyi, pi + p[j], qi + q[j])
+    return gx, gy, alive[k] * (e / s_len[s])
 
 
 @nb.njit(**_opts)

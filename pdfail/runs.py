@@ -147,9 +147,9 @@ class Runs:
         d, m = self.model.disc, self.model
         S = len(d.stencil.length)
         n = d.n_nodes
-        full = np.flatnonzero(np.diff(d.row_ptr) == S)
         scf_ref = 1.0
-        if len(full) and m.use_scf:  # the interior factor: that of the full-family node nearest the centre
+        full = np.flatnonzero(np.diff(d.row_ptr) == S) if m.use_scf else np.zeros(0, np.int64)
+        if len(full):  # the interior surface-correction factor: that of the full-family node nearest the centre
             centre = 0.5 * (d.x.min(axis=0) + d.x.max(axis=0))
             ref = full[np.argmin(((d.x[full] - centre) ** 2).sum(axis=1))]
             scf_ref = float(m.scf[d.row_ptr[ref]])
