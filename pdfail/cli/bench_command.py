@@ -1,5 +1,6 @@
-"""``pdfail bench [--json] [--criterion NAME] [--case FILE]``: the standard plate timed after a warm-up
-(pdfail.solver.bench), with the material, the criterion's resolved parameters and the time in ``propose``."""
+"""``pdfail bench [--json] [--criterion NAME] [--case FILE] [--solver explicit|adr]``: the standard plate timed
+after a warm-up (pdfail.solver.bench), with the material, the criterion's resolved parameters and the time in
+``propose``; ``--solver adr`` times relaxation iterations instead of explicit steps."""
 from __future__ import annotations
 
 import argparse
@@ -53,12 +54,13 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         cfg = load_case(args.case)
         material, thickness = cfg.material.to_material(), cfg.thickness
     res = run_bench(nodes=args.nodes, m=args.m, steps=args.steps, warmup=args.warmup, criterion=crit,
-                    params=params, threads=args.threads, material=material, thickness=thickness)
+                    params=params, threads=args.threads, material=material, thickness=thickness, solver=args.solver)
     res["case_file"] = args.case
     if args.json:
         print(json.dumps(res))
         return 0
-    print(f"{res['nodes']} nodes, {res['bonds']} directed bonds, {res['steps']} steps in {res['seconds']:.3f} s "
+    what = "adr iterations" if res["solver"] == "adr" else "steps"
+    print(f"{res['nodes']} nodes, {res['bonds']} directed bonds, {res['steps']} {what} in {res['seconds']:.3f} s "
           f"on {res['threads']} threads ({res['criterion']}): "
           f"{res['bond_updates_per_s'] / 1e6:.1f} M bond-updates/s, {res['bytes_per_bond']:.1f} B/bond")
     print(_material_line(res["material"], res["thickness"]) + (f" (from {args.case})" if args.case else ""))
@@ -81,4 +83,6 @@ def add_bench_command(subparsers) -> None:
     b.add_argument("--steps", type=int, default=200)
     b.add_argument("--warmup", type=int, default=20)
     b.add_argument("--threads", type=int, default=None, help="numba threads (default: NUMBA_NUM_THREADS or all cores)")
+    b.add_argument("--solver", choices=["explicit", "adr"], default="explicit",
+                   help="time explicit steps (default) or adaptive dynamic relaxation iterations")
     b.set_defaults(func=_cmd_bench)

@@ -10,8 +10,12 @@ tension only), so every criterion takes its defaults from it; a case file's mate
 replace it. The report echoes the
 material and the criterion's ``describe()``, and the time per step spent in the criterion's ``propose``.
 
-bond_updates_per_s = directed bonds x steps / seconds. bytes_per_bond = growth of peak RSS over a baseline
-taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
+``solver="adr"`` times adaptive dynamic relaxation iterations on the same plate instead
+(:mod:`pdfail.solver.relaxation`: forces, damping estimate, update; the criterion is evaluated at converged
+states only, so not in the timed iterations), relaxing the pre-strained state with the rows held.
+
+bond_updates_per_s = directed bonds x steps (or iterations) / seconds. bytes_per_bond = growth of peak RSS over
+a baseline taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
 memory, set-up transients (family search, volume correction) included.
 """
 
@@ -23,6 +27,7 @@ import math
 import os
 import resource
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -139,9 +144,23 @@ def _check_memory(nodes: int, m: float, criterion: str | None) -> None:
                           f"only {avail / 2**30:.1f} GiB available")
 
 
+def _advance(sim, solver: str) -> Callable[[int], None]:
+    """n explicit steps, or n ADR iterations of the plate held at its pre-strain (``solver="adr"``)."""
+    if solver == "explicit":
+        return lambda n: sim.run(n, check_every=max(n, 1))
+    if solver != "adr":
+        raise PdfailError(f"bench: unknown solver {solver!r}; known: explicit, adr")
+    from .relaxation import ADRSettings, Relaxation
+
+    relax = Relaxation(sim, ADRSettings(1), end_time=1.0)
+    relax.prescribe(1.0)
+    return relax.iterate
+
+
 def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: int = 20,
               criterion: str | None = "critical_stretch", params: dict[str, Any] | None = None,
-              threads: int | None = None, material=None, thickness: float = THICKNESS) -> dict[str, Any]:
+              threads: int | None = None, material=None, thickness: float = THICKNESS,
+              solver: str = "explicit") -> dict[str, Any]:
     """Time the standard plate; ``material``/``thickness`` replace the bench's (e.g. a case file's)."""
     import numba
 
@@ -153,7 +172,7 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     material = material if material is not None else bench_material()
     # compile every kernel on a tiny plate first, so the baseline is taken after compilation
     tiny = standard_plate(400, m, criterion, params, material, thickness)
-    tiny.run(3)
+    _advance(tiny, solver)(3)
     del tiny
     gc.collect()
     baseline = _rss_bytes()
@@ -163,10 +182,11 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     t_setup = time.perf_counter()
     sim = standard_plate(nodes, m, criterion, params, material, thickness)
     setup_s = time.perf_counter() - t_setup
-    sim.run(warmup)
+    advance = _advance(sim, solver)
+    advance(warmup)
     timer = ProposeTimer(sim.criterion) if sim.criterion is not None else None
     t0 = time.perf_counter()
-    sim.run(steps, check_every=max(steps, 1))
+    advance(steps)
     seconds = time.perf_counter() - t0
     peak = _peak_bytes()
     bonds = sim.model.n_bonds
@@ -178,6 +198,7 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         "seconds": seconds,
         "threads": int(numba.get_num_threads()),
         "criterion": criterion or "none",
+        "solver": solver,
         "bond_updates_per_s": bonds * steps / seconds,
         "bytes_per_bond": round((peak - baseline) / bonds, 2),
         "setup_s": round(setup_s, 3), "broken_pairs": sim.broken_pairs, "peak_rss_exact": exact_peak,
