@@ -18,10 +18,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         print(f"{res['nodes']} nodes, {res['bonds']} directed bonds, {res['steps']} steps in {res['seconds']:.3f} s "
               f"on {res['threads']} threads ({res['criterion']}): "
               f"{res['bond_updates_per_s'] / 1e6:.1f} M bond-updates/s, {res['bytes_per_bond']:.1f} B/bond"
-              + (f"\nhistory every {args.history_every} steps: cost {res['history_cost_pct']:.2f} % of a step "
-                 f"(row {res['row_s'] * 1e3:.1f} ms = {res['row_s'] / res['step_s']:.2f} steps, ledger hooks "
-                 f"{res['ledger_hooks_s'] * 1e6:.0f} us/step); block times {res['history_overhead_pct']:+.1f} % "
-                 f"(median of {res['blocks_each']} blocks each, interleaved)" if args.history_every else ""))
+              + (f"\nhistory every {args.history_every} steps: {res['history_cost_pct']:.2f} % of a step (ledger "
+                 f"{res['ledger_overhead_pct']:+.2f} %, median of {res['steps'] // 2} alternate steps each; row "
+                 f"{res['row_s'] * 1e3:.1f} ms = {res['row_s'] / res['step_s']:.2f} steps, median of {res['rows']})"
+                 if args.history_every else ""))
     return 0
 
 

@@ -75,7 +75,7 @@ def _draw_reference(ax, ref) -> None:
     ax.plot(p[:, 0], p[:, 1], "k--", lw=1.8, label=_wrap(f"reference ({ref.kind}: {getattr(ref, 'source', '')})"))
 
 
-SET_STYLES = {"support": ("^", "0.2"), "prescribed motion": ("s", "tab:cyan"), "load": ("o", "tab:green")}
+SET_STYLES = {"support": ("^", "tab:green"), "prescribed motion": ("s", "tab:cyan"), "load": ("o", "tab:pink")}
 
 
 def set_roles(cfg) -> dict[str, str]:
@@ -102,6 +102,16 @@ def draw_sets(ax, cfg, x: np.ndarray | None) -> None:
         p = x[node_set_mask(cfg.node_sets[name], x)] * 1e3
         marker, color = SET_STYLES[role]
         ax.plot(p[:, 0], p[:, 1], marker, color=color, ms=2.5, ls="none", label=f"{role}: {name}", zorder=4)
+
+
+def _outside_legend(fig, ax, below: bool) -> None:
+    """The legend outside the axes (below, or to the right) with a constrained layout that shrinks the axes to
+    make room for it, so that the figure keeps its configured size and no entry is cut off."""
+    handles, labels = ax.get_legend_handles_labels()
+    fig.set_layout_engine("constrained")
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center" if below else "outside right upper",
+                   ncol=3 if below else 1, fontsize=7)
 
 
 def _run_x(out: Path, run_ids) -> np.ndarray | None:
@@ -132,11 +142,7 @@ def plot_overlay(study: Study, case: str, pts: pd.DataFrame, out: Path) -> Path:
     h, m = pts["horizon_mm"].iloc[0], pts["m"].iloc[0]
     ax.set_title(f"{case}: crack paths, delta = {h:g} mm, m = {m:g}")
     x0, y0, x1, y1 = _bounds_mm(sc.cfg)
-    if x1 - x0 >= y1 - y0:  # a wide specimen: legend below it, else beside it
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=7)
-    else:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7)
-    fig.tight_layout()
+    _outside_legend(fig, ax, below=x1 - x0 >= y1 - y0)  # a wide specimen: legend below it, else beside it
     dest = out / case / "overlay.png"
     _save(fig, dest, study.cfg.outputs.dpi)
     return dest
@@ -167,10 +173,9 @@ def plot_damage(study: Study, case: str, row: pd.Series, out: Path) -> Path | No
     fig, (ax,) = _figure(study)
     im = draw_damage(ax, grid, arrays["damage"], study.cases[case].cfg, arrays["x"])
     fig.colorbar(im, ax=ax, label="damage", shrink=0.8)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.25, 1.0), fontsize=7)
     ax.set_title(f"{case} / {row['label']}: damage ({row['status']}), delta = {row['horizon_mm']:g} mm, "
                  f"m = {row['m']:g}", fontsize=9)
-    fig.tight_layout()
+    _outside_legend(fig, ax, below=True)
     dest = out / case / f"damage_{row['label']}.png"
     _save(fig, dest, study.cfg.outputs.dpi)
     return dest

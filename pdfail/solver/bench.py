@@ -7,8 +7,8 @@ bottom rows, so that the crack tips are loaded and the criterion has real work t
 200) velocity-Verlet steps at 0.8 x the stable dt are timed after ``warmup`` steps.
 
 ``history_every`` N > 0 measures the cost of history.csv (:mod:`pdfail.case.history`: the energy ledger every
-step, a row every N steps into a temporary file): the timed steps run in blocks of N, alternately without and
-with history, on the same plate; ``history_overhead_pct`` compares the median block times.
+step, a row every N steps into a temporary file) on the same plate: the timed steps alternate without and with
+the ledger, each timed, and a row is timed every N steps (``history_cost_pct``, see :func:`_paired`).
 
 bond_updates_per_s = directed bonds x steps / seconds. bytes_per_bond = growth of peak RSS over a baseline
 taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
@@ -172,34 +172,29 @@ def _history(sim, every: int):
 
 
 def _paired(sim, writer, steps: int, every: int) -> dict[str, Any]:
-    """Blocks of ``every`` steps, without history (ledger detached) and with it (the ledger every step and one
-    row at the end of the block) in the order ABBA..., on the same simulation. Two figures:
-    ``history_overhead_pct``, the ratio of the median block times (what a run sees, but as noisy as the
-    machine), and ``history_cost_pct`` = 100 (ledger hooks + row / every) / step from the median step time
-    without history, the median row time and the hooks timed alone (steady on a shared machine too)."""
+    """The cost of history on the same simulation, interleaved step by step: steps alternately without the
+    energy ledger and with it (its per-step hooks and its broken-bond energy when bonds break), each timed,
+    and a history row after every ``every`` steps, timed. Adjacent steps see the same machine load, so the
+    ratio of the median step times is steady even on a busy machine where whole runs differ by 2x.
+    ``history_cost_pct`` = ledger overhead + row / (every steps)."""
     ledger, bonds = sim.ledger, sim.model.n_bonds
-    blocks: dict[bool, list[float]] = {False: [], True: []}
+    times: dict[bool, list[float]] = {False: [], True: []}
     rows: list[float] = []
-    for b in range(max(2, steps // every)):
-        with_history = b % 4 in (1, 2)
-        sim.ledger = ledger if with_history else None
+    for s in range(steps):
+        on = s % 2 == 1
+        sim.ledger = ledger if on else None
         t = time.perf_counter()
-        sim.run(every, check_every=every)
-        if with_history:
-            t_row = time.perf_counter()
+        sim.step()
+        times[on].append(time.perf_counter() - t)
+        if (s + 1) % every == 0:
+            t = time.perf_counter()
             writer.record(sim)
-            rows.append(time.perf_counter() - t_row)
-        blocks[with_history].append(time.perf_counter() - t)
+            rows.append(time.perf_counter() - t)
     writer.close()
     sim.ledger = ledger
-    t = time.perf_counter()
-    for _ in range(100):  # the per-step hooks alone (the ledger's totals are not used after this)
-        ledger.begin(sim)
-        ledger.end(sim)
-    hooks = (time.perf_counter() - t) / 100
-    plain, hist = (float(np.median(blocks[k])) for k in (False, True))
-    step, row = plain / every, float(np.median(rows))
-    return {"blocks_each": len(blocks[True]), "bond_updates_per_s_no_history": bonds * every / plain,
-            "bond_updates_per_s_history": bonds * every / hist, "history_overhead_pct": 100.0 * (hist / plain - 1),
-            "step_s": step, "row_s": row, "ledger_hooks_s": hooks,
-            "history_cost_pct": 100.0 * (hooks + row / every) / step}
+    plain, with_ledger = (float(np.median(times[k])) for k in (False, True))
+    row = float(np.median(rows)) if rows else 0.0
+    ledger_pct = 100.0 * (with_ledger / plain - 1)
+    return {"step_s": plain, "step_with_ledger_s": with_ledger, "row_s": row, "rows": len(rows),
+            "bond_updates_per_s_no_history": bonds / plain, "ledger_overhead_pct": ledger_pct,
+            "history_cost_pct": ledger_pct + 100.0 * row / (every * plain)}

@@ -36,34 +36,52 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 
+@nb.njit(cache=True, inline="always")
+def _w(i, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B):
+    """W_i (J/m^3): theta_i = (2f/m_i) sum omega |xi| e beta V over intact bonds, W_i = (a/2) theta_i^2 +
+    (B/(2 m_i)) sum omega beta V (e - theta_i |xi|/3)^2 (as lps.strain_energy_density)."""
+    a, b = row_ptr[i], row_ptr[i + 1]
+    acc = 0.0
+    for k in range(a, b):
+        if alive[k]:
+            s = sid[k]
+            j = col[k]
+            yx = s_xi_x[s] + ux[j] - ux[i]
+            yy = s_xi_y[s] + uy[j] - uy[i]
+            L = s_len[s]
+            acc += s_wv[s] * L * (math.sqrt(yx * yx + yy * yy) - L)
+    th = two_f * inv_m[i] * acc
+    dev = 0.0
+    for k in range(a, b):
+        if alive[k]:
+            s = sid[k]
+            j = col[k]
+            yx = s_xi_x[s] + ux[j] - ux[i]
+            yy = s_xi_y[s] + uy[j] - uy[i]
+            L = s_len[s]
+            ed = math.sqrt(yx * yx + yy * yy) - L - th * L / 3.0
+            dev += s_wv[s] * ed * ed
+    return 0.5 * a_vol * th * th + 0.5 * B * inv_m[i] * dev
+
+
 @nb.njit(parallel=True, cache=True, nogil=True)
 def node_energy(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B, out):
-    """out[t] = W_i of node i = nodes[t] (J/m^3): theta_i = (2f/m_i) sum omega |xi| e beta V over intact bonds,
-    W_i = (a/2) theta_i^2 + (B/(2 m_i)) sum omega beta V (e - theta_i |xi|/3)^2 (as lps.strain_energy_density)."""
+    """out[t] = W_i of node i = nodes[t] (:func:`_w`), in parallel: for the whole body."""
     for t in nb.prange(len(nodes)):
-        i = nodes[t]
-        a, b = row_ptr[i], row_ptr[i + 1]
-        acc = 0.0
-        for k in range(a, b):
-            if alive[k]:
-                s = sid[k]
-                j = col[k]
-                yx = s_xi_x[s] + ux[j] - ux[i]
-                yy = s_xi_y[s] + uy[j] - uy[i]
-                L = s_len[s]
-                acc += s_wv[s] * L * (math.sqrt(yx * yx + yy * yy) - L)
-        th = two_f * inv_m[i] * acc
-        dev = 0.0
-        for k in range(a, b):
-            if alive[k]:
-                s = sid[k]
-                j = col[k]
-                yx = s_xi_x[s] + ux[j] - ux[i]
-                yy = s_xi_y[s] + uy[j] - uy[i]
-                L = s_len[s]
-                ed = math.sqrt(yx * yx + yy * yy) - L - th * L / 3.0
-                dev += s_wv[s] * ed * ed
-        out[t] = 0.5 * a_vol * th * th + 0.5 * B * inv_m[i] * dev
+        out[t] = _w(nodes[t], row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B)
+
+
+@nb.njit(cache=True, nogil=True)
+def node_energy_serial(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol,
+                       B, out):
+    """:func:`node_energy` on one thread: for the few end nodes of the bonds broken in a step, where waking the
+    thread pool twice a step would cost more than the sums (and much more on a busy machine)."""
+    for t in range(len(nodes)):
+        out[t] = _w(nodes[t], row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B)
+
+
+#: Below this many nodes :meth:`EnergyLedger.node_energy` stays on one thread.
+SERIAL_NODES = 4096
 
 
 @nb.njit(cache=True)
@@ -95,20 +113,37 @@ def _end(cn, cc, ln, lc, u, v, f, bx, by, cu, cf, cv, lu, lb, V, rho):
     return wr, wl
 
 
+@nb.njit(cache=True, inline="always")
+def _damp(i, v, a, free, prev, half_dt):
+    """(v_prev + v_half) . v_half over node i's free components, v_half = v - dt/2 a; prev <- v_half."""
+    s = 0.0
+    for c in range(2):
+        if free[c, i]:
+            vh = v[c, i] - half_dt * a[c, i]
+            s += (prev[c, i] + vh) * vh
+            prev[c, i] = vh
+    return s
+
+
 @nb.njit(parallel=True, cache=True, nogil=True)
 def _damping(v, a, free, prev, half_dt):
-    """sum over free components of (v_prev + v_half) v_half with v_half = v - dt/2 a; prev <- v_half."""
-    n = v.shape[1]
+    """sum over nodes of :func:`_damp`, in parallel (large bodies)."""
     acc = 0.0
-    for i in nb.prange(n):
-        s = 0.0
-        for c in range(2):
-            if free[c, i]:
-                vh = v[c, i] - half_dt * a[c, i]
-                s += (prev[c, i] + vh) * vh
-                prev[c, i] = vh
-        acc += s
+    for i in nb.prange(v.shape[1]):
+        acc += _damp(i, v, a, free, prev, half_dt)
     return acc
+
+
+@nb.njit(cache=True, nogil=True)
+def _damping_serial(v, a, free, prev, half_dt):
+    """:func:`_damping` on one thread: below PARALLEL_DAMPING nodes waking the pool every step costs more."""
+    acc = 0.0
+    for i in range(v.shape[1]):
+        acc += _damp(i, v, a, free, prev, half_dt)
+    return acc
+
+
+PARALLEL_DAMPING = 50_000
 
 
 class EnergyLedger:
@@ -180,7 +215,8 @@ class EnergyLedger:
         self.reaction_work += wr
         self.load_work += wl
         if sim.damping > 0.0:
-            acc = _damping(sim.v, sim.a, self._free, self._v_half, 0.5 * sim.dt)
+            kernel = _damping if sim.v.shape[1] >= PARALLEL_DAMPING else _damping_serial
+            acc = kernel(sim.v, sim.a, self._free, self._v_half, 0.5 * sim.dt)
             self.damping_loss += 0.5 * sim.damping * sim.model.material.rho * self.volume * sim.dt * acc
 
     def before_break(self, sim: Simulation, ends: np.ndarray) -> np.ndarray:
@@ -196,8 +232,9 @@ class EnergyLedger:
         m, d = sim.model, sim.model.disc
         st = d.stencil
         out = np.empty(len(nodes))
-        node_energy(np.asarray(nodes, np.int64), d.row_ptr, d.col, d.sid, sim.alive, st.xi_x, st.xi_y, st.length,
-                    m.s_wv, sim.u[0], sim.u[1], m.inv_m, m.two_f, m.energy_coefficient(), m.B, out)
+        kernel = node_energy_serial if len(nodes) < SERIAL_NODES else node_energy
+        kernel(np.asarray(nodes, np.int64), d.row_ptr, d.col, d.sid, sim.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
+               sim.u[0], sim.u[1], m.inv_m, m.two_f, m.energy_coefficient(), m.B, out)
         return out
 
     def strain_energy(self, sim: Simulation) -> float:
