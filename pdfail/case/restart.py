@@ -30,11 +30,15 @@ FORMAT = 1
 
 @dataclass
 class RunRecord:
-    """What a run has recorded so far: damage snapshots (time, damage), broken pairs at each, history rows."""
+    """What a run has recorded so far: damage snapshots (time, damage), broken pairs at each, the other
+    per-snapshot fields (:class:`pdfail.case.snapshots.Snapshots`), the adr load-step rows and the energy
+    ledger's totals (:meth:`pdfail.solver.observables.EnergyLedger.totals`)."""
 
     snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     broken: list[int] = field(default_factory=list)
     history: np.ndarray | None = None
+    fields: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    ledger: dict[str, float] | None = None
 
 
 def write_checkpoint(out: str | Path, config_hash: str, sim: Simulation, record: RunRecord,
@@ -47,6 +51,10 @@ def write_checkpoint(out: str | Path, config_hash: str, sim: Simulation, record:
         arrays.update({f"adr.{k}": v for k, v in relax.state().items()})
     if record.history is not None:
         arrays["history"] = record.history
+    for key, frames in record.fields.items():
+        arrays[f"field.{key}"] = np.stack(frames) if frames else np.zeros((0, sim.model.n_nodes))
+    if record.ledger is not None:
+        arrays.update({f"ledger.{k}": np.array(v) for k, v in record.ledger.items()})
     n = sim.model.n_nodes
     arrays["snap_time"] = np.array([t for t, _ in record.snapshots])
     arrays["snap_damage"] = np.array([p for _, p in record.snapshots], np.float32).reshape(-1, n)
@@ -101,7 +109,9 @@ def restore_checkpoint(arrays: dict[str, np.ndarray], sim: Simulation, relax: Re
     if relax is not None:
         relax.restore(part("adr."))
     snaps = [(float(t), d) for t, d in zip(arrays["snap_time"], arrays["snap_damage"], strict=True)]
-    return RunRecord(snaps, [int(b) for b in arrays["snap_broken_pairs"]], arrays.get("history"))
+    fields = {k: list(v) for k, v in part("field.").items()}
+    ledger = {k: float(v) for k, v in part("ledger.").items()} or None
+    return RunRecord(snaps, [int(b) for b in arrays["snap_broken_pairs"]], arrays.get("history"), fields, ledger)
 
 
 def remove_checkpoint(out: str | Path | None) -> None:

@@ -1,15 +1,15 @@
-"""One simulation from a case: build, run with snapshots, write result.npz + manifest.json atomically.
+"""One simulation from a case: build, run with snapshots and history, write the run folder.
 
-The output folder is created only after the case has been fully built and checked, so bad input leaves
-nothing behind. Snapshots are written as the run goes: an interrupted or unstable run keeps them.
-The solver is the explicit time loop or, with ``solver: {type: adr}``, the quasi-static load steps of
-:mod:`pdfail.case.quasi_static` (one ``history.csv`` row per converged load step). With
-``output.checkpoint_every`` the run writes ``checkpoint.npz`` (:mod:`pdfail.case.restart`) and can be continued.
+Run folder: result.npz and manifest.json (atomically), history.csv (complete rows appended as the run goes,
+:mod:`pdfail.case.history`; one row per converged load step with the adr solver, :mod:`pdfail.case.quasi_static`)
+and, with ``output.vtu``, result.pvd + vtu/ (:mod:`pdfail.io.vtu`). The folder is created only after the case
+has been fully built and checked, so bad input leaves nothing behind. Snapshots are written as the run goes: an
+interrupted or unstable run keeps them and its history. With ``output.checkpoint_every`` the run writes
+``checkpoint.npz`` (:mod:`pdfail.case.restart`) and can be continued.
 """
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -28,8 +28,13 @@ from ..solver.relaxation import LoadStep
 from ..solver.simulation import Simulation
 from .build import BuiltCase, build_case
 from .failure import write_bind_failure, write_error
+from .history import HistoryWriter, default_every
+from .progress import RunProgress
 from .quasi_static import LoadStepLog, make_relaxation
 from .restart import RunRecord, read_checkpoint, remove_checkpoint, restore_checkpoint, write_checkpoint
+from .snapshots import Snapshots, grid_arrays, result_arrays
+
+__all__ = ["RunOutcome", "grid_arrays", "prepare_output", "result_arrays", "run_built", "run_case"]
 
 
 @dataclass
@@ -41,10 +46,12 @@ class RunOutcome:
     error: str = ""
     snapshots: list[tuple[float, np.ndarray]] = field(default_factory=list)
     broken_pairs: list[int] = field(default_factory=list)  # broken pairs at each snapshot
+    snap_fields: dict[str, list[np.ndarray]] = field(default_factory=dict)  # snap_u, snap_broken_bonds, ...
+    history: dict[str, np.ndarray] = field(default_factory=dict)  # the columns of history.csv
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The arrays of result.npz, in memory (see :func:`result_arrays`)."""
-        return result_arrays(self.sim, self.snapshots, self.broken_pairs)
+        return result_arrays(self.sim, self.snapshots, self.broken_pairs, self.snap_fields)
 
 
 def prepare_output(out: str | Path) -> Path:
@@ -67,40 +74,15 @@ def prepare_output(out: str | Path) -> Path:
     return out
 
 
-def grid_arrays(disc) -> dict[str, np.ndarray]:
-    """The node grid of result.npz: ``dx`` (m), ``grid`` (n,2) integer cell coordinates (ix, iy) of each node,
-    ``grid_shape`` (rows, columns) = (ny, nx) and ``grid_origin`` (m), the lower-left corner of cell (0, 0):
-    x = grid_origin + (grid + 0.5) dx."""
-    grid = np.asarray(disc.grid, np.int32)
-    shape = grid.max(axis=0)[::-1] + 1 if len(grid) else np.zeros(2, np.int64)
-    origin = disc.x[0] - (grid[0] + 0.5) * disc.dx if len(grid) else np.zeros(2)
-    return {"dx": np.array(float(disc.dx)), "grid": grid, "grid_shape": np.asarray(shape, np.int64),
-            "grid_origin": np.asarray(origin, float)}
-
-
-def result_arrays(sim: Simulation, snaps: list[tuple[float, np.ndarray]], broken: list[int]) -> dict[str, np.ndarray]:
-    d = sim.model.disc
-    arrays = {
-        **grid_arrays(d),
-        "x": d.x, "u": sim.u.T.copy(), "v": sim.v.T.copy(), "damage": sim.damage(), "time": np.array(sim.time),
-        "snap_time": np.array([t for t, _ in snaps]),
-        "snap_damage": np.array([phi for _, phi in snaps], np.float32).reshape(len(snaps), d.n_nodes),
-        "snap_broken_pairs": np.array(broken, np.int64),
-    }
-    if sim.stress is not None:
-        arrays["stress"] = sim.stress.T.copy()
-        arrays["stress_valid"] = sim.stress_valid.copy()
-    return arrays
-
-
 def _manifest(built: BuiltCase, file: str | None, resolved: dict[str, Any], chash: str,
-              extra: dict[str, Any] | None) -> dict[str, Any]:
+              extra: dict[str, Any] | None, history_every: int | None) -> dict[str, Any]:
     cfg = built.cfg
     return {
         "case": cfg.name, "case_file": file, "resolved_config": resolved, "config_hash": chash,
         "versions": versions(), "nodes": built.disc.n_nodes, "bonds": built.disc.n_bonds,
         "dx": built.disc.dx, "horizon": built.disc.horizon, "m": built.disc.m_ratio,
         "dt": built.dt, "dt_stable": built.dt_stable, "steps_planned": built.n_steps, "solver": cfg.solver.type,
+        "history_every": history_every, "history_sets": list(built.history_sets),
         "criterion": cfg.criterion.name if cfg.criterion else None,
         "criterion_resolved": built.criterion.describe() if built.criterion else None,
         "threads": _threads(), **(extra or {}),
@@ -108,28 +90,53 @@ def _manifest(built: BuiltCase, file: str | None, resolved: dict[str, Any], chas
 
 
 class _CaseRun:
-    """One run of a built case: the solver loop, snapshots, checkpoints and the files written as it goes."""
+    """One run of a built case: the solver loop, snapshots, history, checkpoints and the files written as it
+    goes."""
 
-    def __init__(self, built: BuiltCase, out: str | Path | None, chash: str, manifest: dict[str, Any],
+    def __init__(self, built: BuiltCase, out: str | Path | None, extra: dict[str, Any] | None, file: str | None,
                  on_record: Callable[[Simulation], None] | None):
-        self.built, self.out, self.chash, self.manifest, self.on_record = built, out, chash, manifest, on_record
+        self.built, self.on_record = built, on_record
+        self.out = None if out is None else Path(out)
         cfg = built.cfg
+        resolved = cfg.model_dump(mode="json")
+        self.chash = config_hash(resolved)
         self.sim = built.simulation()
         self.relax = make_relaxation(built, self.sim) if built.quasi_static else None
-        self.log = LoadStepLog(built, out) if self.relax is not None else None
-        self.rec = RunRecord([(0.0, self.sim.damage().astype(np.float32))], [0])
+        self.log = LoadStepLog(built, out, self.sim) if self.relax is not None else None
+        self.history: HistoryWriter | None = None  # explicit solver: opened by start()
+        self.h_every = None if self.relax is not None else (cfg.output.history_every or default_every(built.n_steps))
+        self.shots = Snapshots(built, self.out)
         self.every = max(1, built.n_steps // cfg.output.snapshots)
         self.checkpoint_every = cfg.output.checkpoint_every or 0
+        self.manifest = _manifest(built, file, resolved, self.chash, extra, self.h_every)
         self.t_start = time.perf_counter()
 
-    def restart(self) -> None:
-        """Continue from the run folder's checkpoint (ConfigError when there is none or it is another case's)."""
-        if self.out is None:
-            raise ConfigError("a restart needs the run folder of the interrupted run")
-        self.rec = restore_checkpoint(read_checkpoint(self.out, self.chash), self.sim, self.relax)
-        if self.log is not None and self.rec.history is not None:
-            self.log.restore(self.rec.history)
-        self.manifest["restarted_from_step"] = self.sim.step_count
+    def start(self, restart: bool) -> None:
+        """Open the history and take the first snapshot, or continue from the run folder's checkpoint
+        (ConfigError when there is none or it is another case's)."""
+        sim = self.sim
+        rec = None
+        if restart:
+            if self.out is None:
+                raise ConfigError("a restart needs the run folder of the interrupted run")
+            rec = restore_checkpoint(read_checkpoint(self.out, self.chash), sim, self.relax)
+            self.shots.restore(rec.snapshots, rec.broken, rec.fields, self.out)
+            if self.log is not None and rec.history is not None:
+                self.log.restore(rec.history)
+            self.manifest["restarted_from_step"] = sim.step_count
+        if rec is None:
+            sim.compute_forces()  # the reactions of the first history row (a restart has the checkpoint's)
+        if self.log is None:
+            path = None if self.out is None else self.out / "history.csv"
+            self.history = HistoryWriter(path, sim, self.built.history_sets, append=restart)
+        if rec is not None:
+            if rec.ledger is not None and sim.ledger is not None:
+                sim.ledger.restore(rec.ledger)
+        elif self.history is not None:
+            self.history.record(sim)
+            self.shots.take(sim)
+        else:
+            self.shots.take(sim)
 
     def write(self, status: str, error: str = "") -> None:
         sim = self.sim
@@ -140,57 +147,66 @@ class _CaseRun:
         if self.relax is not None:
             self.manifest["adr"] = self.relax.summary()
         if self.out is not None:
-            write_npz(Path(self.out) / "result.npz", **result_arrays(sim, self.rec.snapshots, self.rec.broken))
-            write_json(Path(self.out) / "manifest.json", self.manifest)
+            sh = self.shots
+            write_npz(self.out / "result.npz", **result_arrays(sim, sh.snaps, sh.broken, sh.fields))
+            write_json(self.out / "manifest.json", self.manifest)
 
-    def on_output(self, s: Simulation) -> None:
-        self.rec.snapshots.append((s.time, s.damage().astype(np.float32)))
-        self.rec.broken.append(s.broken_pairs)
-        if self.relax is None and self.on_record is not None:
-            self.on_record(s)
-        if self.out is not None and len(self.rec.snapshots) % 4 == 0:
+    def snapshot(self, s: Simulation, last: bool) -> None:
+        self.shots.take(s, last)
+        if self.out is not None and len(self.shots.snaps) % 4 == 0:
             self.write("running")
 
-    def after_step(self, s: Simulation) -> None:
+    def on_step(self, s: Simulation) -> None:
+        """After every explicit step: history row, snapshot, checkpoint on their intervals."""
+        n = s.step_count
+        last = n == self.built.n_steps
+        if self.history is not None and (n % (self.h_every or 1) == 0 or last):
+            self.history.record(s)
+        if n % self.every == 0 or last:
+            self.snapshot(s, last)
+            if self.on_record is not None:
+                self.on_record(s)
+        self.checkpoint(s)
+
+    def checkpoint(self, s: Simulation) -> None:
         """Checkpoint every ``output.checkpoint_every`` steps (explicit) or load steps (adr)."""
         if self.out is not None and self.checkpoint_every and s.step_count % self.checkpoint_every == 0:
-            if self.log is not None:
-                self.rec.history = self.log.array()
-            write_checkpoint(self.out, self.chash, s, self.rec, self.relax)
+            ledger = s.ledger.totals() if s.ledger is not None else None
+            rec = RunRecord(self.shots.snaps, self.shots.broken, self.log.array() if self.log else None,
+                            self.shots.fields, ledger)
+            write_checkpoint(self.out, self.chash, s, rec, self.relax)
 
     def on_load_step(self, step: LoadStep) -> None:
-        """The history row of a converged load step (the seam of the history output), snapshot, checkpoint."""
+        """The history row of a converged load step, snapshot, checkpoint."""
         sim = self.sim
         assert self.log is not None
         self.log.record(sim, step)
         if self.on_record is not None:
             self.on_record(sim)
-        if step.step % self.every == 0 or step.step == self.built.n_steps:
-            self.on_output(sim)
-        self.after_step(sim)
+        last = step.step == self.built.n_steps
+        if step.step % self.every == 0 or last:
+            self.snapshot(sim, last)
+        self.checkpoint(sim)
 
-    def execute(self, progress: bool | None) -> tuple[str, str, CriterionFault | None]:
+    def execute(self, progress: bool | str | None) -> tuple[str, str, CriterionFault | None]:
         """Run the remaining steps; (status, error, fault) with status ok, unstable, interrupted or failed (a
         fault in the criterion's code, :class:`pdfail.errors.CriterionFault`)."""
-        show = sys.stderr.isatty() if progress is None else progress
-        bar = None
-        if show:
-            from tqdm import tqdm
-
-            bar = tqdm(total=self.built.n_steps, initial=self.sim.step_count, unit="step", desc=self.built.cfg.name,
-                       leave=False, mininterval=0.5)
+        sim = self.sim
+        bar = RunProgress(sim, self.built.n_steps, self.built.cfg.name, progress)
+        tick = bar.update if bar.mode != "off" else None
+        if tick is not None and sim.step_count:
+            tick(sim.step_count)  # a restarted run's steps so far
 
         def load_step(step: LoadStep) -> None:
             self.on_load_step(step)
-            if bar is not None:
-                bar.update(1)
+            if tick is not None:
+                tick(1)
 
         try:
             if self.relax is not None:
                 self.relax.run(on_step=load_step)
             else:
-                self.sim.run(self.built.n_steps - self.sim.step_count, every=self.every, on_output=self.on_output,
-                             progress=bar.update if bar else None, on_step=self.after_step)
+                sim.run(self.built.n_steps - sim.step_count, every=1, on_output=self.on_step, progress=tick)
         except UnstableError as exc:
             return "unstable", str(exc), None
         except CriterionFault as exc:
@@ -198,23 +214,30 @@ class _CaseRun:
         except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM/SIGHUP as pdfail.errors.Interrupted
             return "interrupted", str(exc) or "interrupted by the user", None
         finally:
-            if bar is not None:
-                bar.close()
+            bar.close()
+            h = self.history
+            if h is not None:
+                if h.rows and h.rows[-1][0] != sim.step_count:
+                    h.record(sim)  # the state the run stopped at
+                h.close()
         return "ok", "", None
 
+    def outcome(self, status: str, error: str) -> RunOutcome:
+        hist = self.log.as_dict() if self.log is not None else (self.history.as_dict() if self.history else {})
+        sh = self.shots
+        return RunOutcome(status, self.sim, self.built, self.manifest, error, sh.snaps, sh.broken, sh.fields, hist)
 
-def run_built(built: BuiltCase, out: str | Path | None, *, progress: bool | None = None, file: str | None = None,
-              extra_manifest: dict[str, Any] | None = None, restart: bool = False,
+
+def run_built(built: BuiltCase, out: str | Path | None, *, progress: bool | str | None = None,
+              file: str | None = None, extra_manifest: dict[str, Any] | None = None, restart: bool = False,
               on_record: Callable[[Simulation], None] | None = None) -> RunOutcome:
-    """Run a built case; write into ``out`` (if given) as snapshots are taken and at the end.
+    """Run a built case; write into ``out`` (if given) as snapshots and history rows are taken and at the end.
 
+    ``progress``: see :func:`pdfail.case.progress.resolve_mode` (None: a bar on a terminal, else nothing).
     ``restart`` continues from ``out``'s checkpoint (:mod:`pdfail.case.restart`). ``on_record(sim)`` is called
-    at each snapshot (explicit) or each converged load step (adr), after its history row."""
-    resolved = built.cfg.model_dump(mode="json")
-    chash = config_hash(resolved)
-    run = _CaseRun(built, out, chash, _manifest(built, file, resolved, chash, extra_manifest), on_record)
-    if restart:
-        run.restart()
+    at each snapshot (explicit) or each converged load step (adr)."""
+    run = _CaseRun(built, out, extra_manifest, file, on_record)
+    run.start(restart)
     status, error, fault = run.execute(progress)
     with deferred():  # a stop signal now would leave the manifest at "running"
         run.write(status, error)
@@ -224,10 +247,10 @@ def run_built(built: BuiltCase, out: str | Path | None, *, progress: bool | None
         remove_checkpoint(out)
     if fault is not None:
         raise fault
-    return RunOutcome(status, run.sim, built, run.manifest, error, run.rec.snapshots, run.rec.broken)
+    return run.outcome(status, error)
 
 
-def run_case(cfg: CaseCfg, out: str | Path | None, *, file: str | None = None, progress: bool | None = None,
+def run_case(cfg: CaseCfg, out: str | Path | None, *, file: str | None = None, progress: bool | str | None = None,
              extra_manifest: dict[str, Any] | None = None, restart: bool = False,
              on_record: Callable[[Simulation], None] | None = None) -> RunOutcome:
     """Validate everything, then run and write. Nothing is written when the case is invalid; a fault in the

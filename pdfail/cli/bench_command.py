@@ -54,7 +54,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         cfg = load_case(args.case)
         material, thickness = cfg.material.to_material(), cfg.thickness
     res = run_bench(nodes=args.nodes, m=args.m, steps=args.steps, warmup=args.warmup, criterion=crit,
-                    params=params, threads=args.threads, material=material, thickness=thickness, solver=args.solver)
+                    params=params, threads=args.threads, material=material, thickness=thickness, solver=args.solver,
+                    history_every=args.history_every)
     res["case_file"] = args.case
     if args.json:
         print(json.dumps(res))
@@ -69,6 +70,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         print(f"{crit}: {json.dumps(res['params'])}")
         print(f"per step: {res['step_s'] * 1e3:.2f} ms, of which propose {res['propose_s_per_step'] * 1e3:.2f} ms "
               f"({100 * share:.0f} %); {res['broken_pairs']} pairs broken")
+    if args.history_every:
+        print(f"history every {args.history_every} steps: {res['history_cost_pct']:.2f} % of a step (ledger "
+              f"{res['ledger_overhead_pct']:+.2f} %, median of {res['steps'] // 2} alternate steps each; row "
+              f"{res['row_s'] * 1e3:.1f} ms = {res['row_s'] / res['step_s']:.2f} steps, median of {res['rows']})")
     return 0
 
 
@@ -85,4 +90,7 @@ def add_bench_command(subparsers) -> None:
     b.add_argument("--threads", type=int, default=None, help="numba threads (default: NUMBA_NUM_THREADS or all cores)")
     b.add_argument("--solver", choices=["explicit", "adr"], default="explicit",
                    help="time explicit steps (default) or adaptive dynamic relaxation iterations")
+    b.add_argument("--history-every", type=int, default=0, metavar="N",
+                   help="measure history.csv's cost: blocks of N steps alternately without and with history, "
+                        "a row per block (default 0: no history)")
     b.set_defaults(func=_cmd_bench)

@@ -1,14 +1,16 @@
-"""``pdfail path RUN_DIR [--case CASE] [--reference REF] [--threshold T]``: crack path and metrics.
+"""``pdfail path RUN_DIR [--case CASE] [--reference REF] [--threshold T] [--time T]``: crack path and metrics.
 
 CASE and REF are files or the names of shipped ones (``pdfail cases``; ``studies/references/``).
 
 Writes RUN_DIR/path.csv, tip_history.csv and path_metrics.json; prints the metrics as one JSON line. The case
 is the run's own (the resolved configuration in its manifest.json); a ``--case`` file must be that same case
-(its config hash must match the manifest's). Bad input (missing file, another case, bad reference, threshold
-outside (0, 1), a damaged result.npz) is a one-line error, exit code 2.
+(its config hash must match the manifest's). ``--time`` analyses the damage snapshot nearest T seconds instead
+of the final damage (``analysis_time_s`` in the metrics). Bad input (missing file, another case, bad reference,
+threshold outside (0, 1), a time outside the run, a damaged result.npz) is a one-line error, exit code 2.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 
@@ -50,12 +52,27 @@ def _cmd_path(args) -> int:
     from ..io.files import dumps_json
 
     threshold = check_threshold(args.threshold, field="--threshold")
+    time = _time(args.time)
     cfg = _run_case(args.run_dir, resolve(args.case, "case") if args.case else None)
     prepare_output(args.run_dir)  # path.csv, tip_history.csv and path_metrics.json go into the run folder
     ref = load_reference(resolve(args.reference, "reference"), cfg=cfg) if args.reference else None
-    _, metrics = analyse_run(args.run_dir, cfg, ref, threshold, write_metrics=True)
+    _, metrics = analyse_run(args.run_dir, cfg, ref, threshold, write_metrics=True, time=time)
     print(dumps_json(metrics, indent=None))
     return 0
+
+
+def _time(text: str | None) -> float | None:
+    from ..errors import ConfigError
+
+    if text is None:
+        return None
+    try:
+        t = float(text)
+    except ValueError:
+        t = math.nan
+    if not (math.isfinite(t) and t >= 0):
+        raise ConfigError(f"must be a time >= 0 in seconds, not {text!r}", field="--time")
+    return t
 
 
 def add_path_command(subparsers) -> None:
@@ -65,4 +82,5 @@ def add_path_command(subparsers) -> None:
                                   "run's manifest; default: the manifest's resolved case)")
     p.add_argument("--reference", help="a reference-path YAML file, or a shipped reference's name")
     p.add_argument("--threshold", default="0.35", help="damage threshold in (0, 1), default 0.35")
+    p.add_argument("--time", help="analyse the damage snapshot nearest this time (s) instead of the end")
     p.set_defaults(func=_cmd_path)

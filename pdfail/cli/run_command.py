@@ -1,5 +1,5 @@
-"""``pdfail run CASE --out DIR [--threads N] [--restart]``: one simulation into a run folder (result.npz,
-manifest.json; history.csv with the adr solver).
+"""``pdfail run CASE --out DIR [--threads N] [--quiet] [--restart]``: one simulation into a run folder
+(result.npz, manifest.json, history.csv; with ``output.vtu`` result.pvd and vtu/), with progress on stderr.
 
 CASE is a case file or the name of a shipped case (``pdfail cases``). ``--restart`` continues from the folder's
 checkpoint (``output.checkpoint_every``; docs/quasi-static.md), refused for a checkpoint of another case.
@@ -22,7 +22,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     path = resolve(args.case, "case")
     cfg = load_case(path)
-    outcome = run_case(cfg, args.out, file=str(path), restart=args.restart)
+    outcome = run_case(cfg, args.out, file=str(path), restart=args.restart,
+                       progress="off" if args.quiet else "auto")
     m = outcome.manifest
     msg = (f"{cfg.name}: {m['status']} - {m['nodes']} nodes, {m['bonds']} bonds, {m['steps']} "
            f"{'load steps' if m.get('solver') == 'adr' else 'steps'}, "
@@ -45,4 +46,6 @@ def add_run_command(subparsers) -> None:
                    help="numba threads (default: NUMBA_NUM_THREADS when set, else every core)")
     r.add_argument("--restart", action="store_true",
                    help="continue from the checkpoint in --out (written with output.checkpoint_every)")
+    r.add_argument("--quiet", action="store_true",
+                   help="no progress (default: a bar on a terminal, a line every 10 %% otherwise)")
     r.set_defaults(func=_cmd_run)

@@ -17,6 +17,10 @@ states only, so not in the timed iterations), relaxing the pre-strained state wi
 bond_updates_per_s = directed bonds x steps (or iterations) / seconds. bytes_per_bond = growth of peak RSS over
 a baseline taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
 memory, set-up transients (family search, volume correction) included.
+
+``history_every`` N > 0 measures the cost of history.csv (:mod:`pdfail.case.history`: the energy ledger every
+step, a row every N steps into a temporary file) on the same plate: the timed steps alternate without and with
+the ledger, each timed, and a row is timed every N steps (``history_cost_pct``, see :func:`_paired`).
 """
 
 from __future__ import annotations
@@ -160,7 +164,7 @@ def _advance(sim, solver: str) -> Callable[[int], None]:
 def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: int = 20,
               criterion: str | None = "critical_stretch", params: dict[str, Any] | None = None,
               threads: int | None = None, material=None, thickness: float = THICKNESS,
-              solver: str = "explicit") -> dict[str, Any]:
+              solver: str = "explicit", history_every: int = 0) -> dict[str, Any]:
     """Time the standard plate; ``material``/``thickness`` replace the bench's (e.g. a case file's)."""
     import numba
 
@@ -168,6 +172,8 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         raise PdfailError("bench needs nodes >= 64, steps >= 1 and m >= 1")
     if threads:
         numba.set_num_threads(threads)
+    if history_every and solver != "explicit":
+        raise PdfailError("bench: --history-every times the explicit solver's history; use --solver explicit")
     _check_memory(nodes, m, criterion)
     material = material if material is not None else bench_material()
     # compile every kernel on a tiny plate first, so the baseline is taken after compilation
@@ -182,11 +188,17 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     t_setup = time.perf_counter()
     sim = standard_plate(nodes, m, criterion, params, material, thickness)
     setup_s = time.perf_counter() - t_setup
+    history = _history(sim, history_every)
     advance = _advance(sim, solver)
     advance(warmup)
     timer = ProposeTimer(sim.criterion) if sim.criterion is not None else None
+    paired: dict[str, Any] = {}
     t0 = time.perf_counter()
-    advance(steps)
+    if history is None:
+        advance(steps)
+    else:
+        paired = _paired(sim, history[0], steps, history_every)
+        history[1].cleanup()
     seconds = time.perf_counter() - t0
     peak = _peak_bytes()
     bonds = sim.model.n_bonds
@@ -205,4 +217,50 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         "step_s": seconds / steps, "propose_s_per_step": timer.seconds / steps if timer else 0.0,
         "material": dataclasses.asdict(material), "thickness": thickness,
         "params": sim.criterion.describe() if sim.criterion is not None else None,
+        "history_every": history_every, **paired,
     }
+
+
+def _history(sim, every: int):
+    """With ``every`` > 0: (a HistoryWriter of the held rows into a temporary history.csv, its folder), as a
+    run folder's history is written (energy ledger every step, a row every ``every`` steps); else None."""
+    if every <= 0:
+        return None
+    import tempfile
+
+    from ..case.history import HistoryWriter
+
+    folder = tempfile.TemporaryDirectory(prefix="pdfail-bench-")
+    held = {f"held_{k}": c.nodes for k, c in enumerate(sim.loading.constraints)}
+    writer = HistoryWriter(f"{folder.name}/history.csv", sim, held)
+    writer.record(sim)  # compiled (or loaded from numba's cache) before the clock starts
+    return writer, folder
+
+
+def _paired(sim, writer, steps: int, every: int) -> dict[str, Any]:
+    """The cost of history on the same simulation, interleaved step by step: steps alternately without the
+    energy ledger and with it (its per-step hooks and its broken-bond energy when bonds break), each timed,
+    and a history row after every ``every`` steps, timed. Adjacent steps see the same machine load, so the
+    ratio of the median step times is steady even on a busy machine where whole runs differ by 2x.
+    ``history_cost_pct`` = ledger overhead + row / (every steps)."""
+    ledger, bonds = sim.ledger, sim.model.n_bonds
+    times: dict[bool, list[float]] = {False: [], True: []}
+    rows: list[float] = []
+    for s in range(steps):
+        on = s % 2 == 1
+        sim.ledger = ledger if on else None
+        t = time.perf_counter()
+        sim.step()
+        times[on].append(time.perf_counter() - t)
+        if (s + 1) % every == 0:
+            t = time.perf_counter()
+            writer.record(sim)
+            rows.append(time.perf_counter() - t)
+    writer.close()
+    sim.ledger = ledger
+    plain, with_ledger = (float(np.median(times[k])) for k in (False, True))
+    row = float(np.median(rows)) if rows else 0.0
+    ledger_pct = 100.0 * (with_ledger / plain - 1)
+    return {"step_s": plain, "step_with_ledger_s": with_ledger, "row_s": row, "rows": len(rows),
+            "bond_updates_per_s_no_history": bonds / plain, "ledger_overhead_pct": ledger_pct,
+            "history_cost_pct": ledger_pct + 100.0 * row / (every * plain)}

@@ -23,6 +23,7 @@ from .kernels import bonds as bond_kernels
 from .kernels import csr, grid, integrate
 from .kernels.arguments import ShapeTensors, State
 from .loading import Loading
+from .observables import EnergyLedger
 
 
 class Simulation:
@@ -70,6 +71,7 @@ class Simulation:
         self.broken_pairs = 0
         self._size = float(np.ptp(d.x, axis=0).max() + d.dx)
         self._ready = False
+        self.ledger: EnergyLedger | None = None  # energy bookkeeping (pdfail.solver.observables), when attached
         if criterion is not None:
             mat = model.material
             ctx = CriterionContext(mat, d.horizon, d.dx, d.thickness, d.influence, n, nb, d.stencil)
@@ -203,6 +205,8 @@ class Simulation:
         """One velocity-Verlet step (paper eq. 9), then the criterion's proposal is applied."""
         if not self._ready:
             self._prepare()
+        if self.ledger is not None:
+            self.ledger.begin(self)
         dt, t = self.dt, self.time
         self.loading.before_drift(t, dt, self.u, self.v, self.a)
         integrate.verlet_drift(self.u, self.v, self.a, dt)
@@ -213,6 +217,8 @@ class Simulation:
         self.time = t + dt
         self.step_count += 1
         self.loading.after_kick(self.time, dt, self.v, self.a)
+        if self.ledger is not None:
+            self.ledger.end(self)
         if self.criterion is not None:
             self._apply(call_propose(self.criterion, self.fields()))
 
@@ -237,8 +243,11 @@ class Simulation:
             keep = ~(self.protected[src] | self.protected[d.col[ks]])
             ks, src = ks[keep], src[keep]
         if len(ks):
-            self.broken_pairs += bond_kernels.break_bonds(self._bonds, self.alive, ks)
             ends = np.unique(np.concatenate([src, d.col[ks]]))  # K and the fast path change only here
+            before = self.ledger.before_break(self, ends) if self.ledger is not None else None
+            self.broken_pairs += bond_kernels.break_bonds(self._bonds, self.alive, ks)
+            if self.ledger is not None:
+                self.ledger.after_break(self, ends, before)
             self.runs.bonds_changed(ends)
             if self.stress is not None:
                 self._update_shape_tensors(ends)
@@ -286,7 +295,7 @@ class Simulation:
     def state(self) -> dict[str, np.ndarray]:
         """Everything the next step depends on (copies): motion, clock, bond flags, bond work; the fields the
         step recomputes (forces, dilatation, stress) are left out. :meth:`restore` continues bit-identically."""
-        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "alive": self.alive.copy(),
+        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "f": self.f.copy(), "alive": self.alive.copy(),
                "clock": np.array([self.time]), "counts": np.array([self.step_count, self.broken_pairs], np.int64),
                "ready": np.array(self._ready)}
         if self.work is not None:
@@ -297,8 +306,9 @@ class Simulation:
         """Continue from :meth:`state`. The fast-path partition is rebuilt as the run left it (the initial runs,
         less those that lost a bond since), so every node takes the same kernels as before the interruption."""
         d = self.model.disc
-        for name in ("u", "v", "a"):
-            getattr(self, name)[:] = state[name]
+        for name in ("u", "v", "a", "f"):
+            if name in state:  # f: the last forces, for the energy ledger's first step (pdfail.solver.observables)
+                getattr(self, name)[:] = state[name]
         self.time = float(state["clock"][0])
         self.step_count, self.broken_pairs = (int(c) for c in state["counts"])
         self.alive[:] = d.alive0

@@ -41,7 +41,10 @@ def run_cli(tmp_path, capsys, criterion: str, out: str = "out", **case):
 
 def assert_contained(code, err, out, words):
     assert code == 4, err
-    assert len(err.splitlines()) == 1 and err.startswith("pdfail: error: "), err
+    lines = err.splitlines()  # the run's progress lines (a line every 10 %), then the error
+    assert [ln for ln in lines if ln.startswith("pdfail:")] == lines[-1:], err
+    assert lines[-1].startswith("pdfail: error: ") and all(ln.startswith("tiny: ") for ln in lines[:-1]), err
+    err = lines[-1]
     assert "Traceback" not in err
     for w in words:
         assert w in err, err
