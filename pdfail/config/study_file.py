@@ -160,6 +160,53 @@ def _case_kind(value: Any) -> str:
 CaseItem = Annotated[Annotated[str, Tag("name")] | Annotated[CaseEntry, Tag("entry")], Discriminator(_case_kind)]
 
 
+#: Units of a calibration target, per observable, and their factor to SI (N, s).
+TARGET_UNITS = {"peak_force": {"N": 1.0, "kN": 1e3}, "initiation_time": {"s": 1.0, "ms": 1e-3, "us": 1e-6}}
+
+
+class CalibrationTargetCfg(Strict):
+    """The value the observable must reach: a number, its unit and where it comes from."""
+
+    value: PositiveFinite = Field(description="target value of the observable, in ``unit``")
+    unit: Literal["N", "kN", "s", "ms", "us"] = Field(description="N or kN (peak_force); s, ms or us "
+                                                                  "(initiation_time)")
+    source: str = Field(min_length=1, description="where the target comes from (formula, K_Ic and citation)")
+
+
+class CalibrateCfg(Strict):
+    """Fit every criterion's declared strength, at each (delta, m) of the study, on one mode-I case."""
+
+    case: CaseItem = Field(description="the calibration case: a name or a case entry (case/file/inline)")
+    observable: Literal["peak_force", "initiation_time"] = Field(description=(
+        "peak_force: max |F| of a node set along a component (history.csv); initiation_time: time of the "
+        "first broken bond (history.csv broken_pairs)"))
+    load: LoadObservableCfg | None = Field(None, description="set and component of the peak force (default: "
+                                                             "the case's load observable)")
+    target: CalibrationTargetCfg = Field(description="the target value, its unit and source")
+    factor: Finite = Field(1.5, gt=1.0, le=100.0, description="bracket expansion factor on the strength, "
+                                                              "dimensionless (> 1)")
+    initial: dict[str, PositiveFinite] = Field(default_factory=dict, description=(
+        "first guess of the strength per criterion label (default: the criterion's own value on the case)"))
+    tolerance: Finite = Field(0.02, gt=0.0, lt=1.0, description="relative tolerance on the observable, "
+                                                                "dimensionless")
+    max_runs: PositiveCount = Field(12, le=100, description="most calibration runs per criterion and "
+                                                             "resolution")
+
+    @model_validator(mode="after")
+    def _unit_fits(self):
+        units = TARGET_UNITS[self.observable]
+        if self.target.unit not in units:
+            raise ValueError(f"target.unit {self.target.unit!r} is not a unit of {self.observable} "
+                             f"({', '.join(units)})")
+        if self.load is not None and self.observable != "peak_force":
+            raise ValueError("load is only for observable peak_force")
+        return self
+
+    @property
+    def target_si(self) -> float:
+        return self.target.value * TARGET_UNITS[self.observable][self.target.unit]
+
+
 class StudyCfg(Strict):
     """Cases x criteria x (delta, m): what runs, and what the report shows."""
 
@@ -172,4 +219,6 @@ class StudyCfg(Strict):
     base_resolution: Flag = Field(True, description="also run each case at its own (delta, m)")
     sweeps: list[SweepCfg] = Field(default_factory=list, description="resolution sweeps applied to every case")
     outputs: OutputsCfg = Field(OutputsCfg(), description="figures, threshold and ranking")
+    calibrate: CalibrateCfg | None = Field(None, description="fit each criterion's strength on a mode-I case "
+                                                             "before the runs (default: no calibration)")
 

@@ -26,6 +26,22 @@ def _md_table(header: list[str], rows: list[list[Any]]) -> str:
 
 
 
+def _calibration_lines(study: Study) -> list[str]:
+    """The fitted strengths (calibration.csv) used by every run of the study, or nothing."""
+    rows = study.calibration_rows
+    cal = study.cfg.calibrate
+    if not rows or cal is None:
+        return []
+    head = ["criterion", "delta mm", "m", "strength", "value", f"achieved {cal.target.unit}", "runs", "converged",
+            "note"]
+    table = [[r["criterion"], r["horizon_mm"], r["m"], r["strength"] or "-", r["value"], r["achieved"], r["runs"],
+              "yes" if r["converged"] else "no", r["note"]] for r in rows]
+    return ["## Calibration", "", f"Every run uses its criterion's strength fitted on the mode-I case so that its "
+            f"{cal.observable.replace('_', ' ')} is {cal.target.value:g} {cal.target.unit} (within "
+            f"{cal.tolerance:.0%}; source: {cal.target.source}). Table: [calibration.csv](calibration.csv).", "",
+            _md_table(head, table), ""]
+
+
 def render_report(study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict[str, list[Path]],
                   warnings: list[str], out: Path) -> str:
     counts = Counter(df["status"])
@@ -36,6 +52,7 @@ def render_report(study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict
              "Tables: [summary.csv](summary.csv) (one row per run), [comparison.csv](comparison.csv) "
              f"(criteria side by side; best by the first of {', '.join(study.cfg.outputs.rank_by)} "
              "that is known, lower is better).", ""]
+    lines += _calibration_lines(study)
     for rec in comp.to_dict("records"):
         case = rec["case"]
         sc = study.cases[case]

@@ -56,6 +56,7 @@ class RunSpec:
     analysis_hash: str
     load: tuple[str, str] | None = None  # (set, component) of the load-displacement curve
     analysis_time: float | None = None  # s: analyse the damage snapshot nearest it (None: the end)
+    extra_manifest: dict[str, Any] = field(default_factory=dict)  # e.g. the calibrated strength
 
     def base_row(self) -> dict[str, Any]:
         row: dict[str, Any] = dict.fromkeys(SUMMARY_COLUMNS, "")
@@ -86,6 +87,8 @@ class Study:
     cases: dict[str, StudyCase]
     labels: list[str]
     runs: list[RunSpec] = field(default_factory=list)
+    calibration: list[Any] = field(default_factory=list)  # CalibrationJob (pdfail.study.calibration)
+    calibration_rows: list[dict[str, Any]] = field(default_factory=list)  # calibration.csv, once fitted
 
 
 def default_case_dirs(study_dir: Path) -> list[Path]:
@@ -116,8 +119,8 @@ def _deep_update(base: dict, upd: dict) -> dict:
     return out
 
 
-def _resolve_case(entry: CaseEntry, i: int, dirs: list[Path], study_dir: Path, file: str) -> tuple[CaseCfg, str | None]:
-    where = f"cases.{i}"
+def _resolve_case(entry: CaseEntry, where: str, dirs: list[Path], study_dir: Path,
+                  file: str) -> tuple[CaseCfg, str | None]:
     if entry.inline is not None:
         data, cfile = entry.inline, file
     else:
@@ -251,7 +254,7 @@ def _load_observable(cfg: CaseCfg, entry: CaseEntry, reference: Any, file: str, 
     return cfg
 
 
-def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str) -> None:
+def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str):
     """Bind the criterion to the case's constants and real stencil on a one-node model (n_bonds = stencil
     size): catches missing material strengths before any run starts; a bug in bind is a CriterionFault."""
     from ..criteria.containment import call_bind
@@ -264,7 +267,9 @@ def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str)
         stencil = make_stencil(dc.spacing, dc.horizon, dc.influence, dc.volume_correction)
         context = CriterionContext(material, dc.horizon, dc.spacing, cfg.thickness, dc.influence, 1, stencil.size,
                                    stencil)
-        call_bind(cls(cls.parse_params(params)), context)
+        crit = cls(cls.parse_params(params))
+        call_bind(crit, context)
+        return crit  # bound: its resolved_strength is known
     except CriterionFault:  # the plugin's bind itself failed: exit code 4, not bad input
         raise
     except PdfailError as exc:
@@ -331,7 +336,7 @@ def load_study(path: str | Path) -> Study:
     runs: list[RunSpec] = []
     for i, raw in enumerate(cfg.cases):
         entry = CaseEntry(case=raw) if isinstance(raw, str) else raw
-        ccfg, cfile = _resolve_case(entry, i, dirs, study_dir, file)
+        ccfg, cfile = _resolve_case(entry, f"cases.{i}", dirs, study_dir, file)
         label = entry.label or ccfg.name
         if not re.match(LABEL_PATTERN, label):
             raise ConfigError(f"case name {label!r} cannot name a folder: give a label", file=file,
@@ -352,4 +357,9 @@ def load_study(path: str | Path) -> Study:
             runs.append(spec)
     if not runs:
         raise ConfigError("the study expands to zero runs (no case, no criterion, or no resolution)", file=file)
-    return Study(cfg, path, cases, [label for _, label in crits], runs)
+    study = Study(cfg, path, cases, [label for _, label in crits], runs)
+    if cfg.calibrate is not None:
+        from .calibration import plan_calibration
+
+        study.calibration = plan_calibration(study, crits, registry, dirs)
+    return study

@@ -61,7 +61,8 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
         if mode in ("run", "restart"):  # restart: continue from the run folder's checkpoint (pdfail.case.restart)
             from ..case.run import run_case
 
-            extra = {"study": spec.study, "run_id": spec.run_id, "criterion_label": spec.label, "sweep": spec.sweep}
+            extra = {"study": spec.study, "run_id": spec.run_id, "criterion_label": spec.label, "sweep": spec.sweep,
+                     **spec.extra_manifest}
             man = run_case(cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra,
                            restart=mode == "restart").manifest
         else:
@@ -161,6 +162,12 @@ def run_study(study: Study, out: str | Path, *, executor: str = "local", workers
     """
     ex = make_executor(executor, workers=workers, scheduler=scheduler, processes=processes, threads=threads)
     with study_folder(out, study.cfg.name, force=force) as folder:
+        if study.calibration:  # fit the strengths first: the runs use them (pdfail.study.calibration)
+            from .calibration import calibrate_study
+
+            cal_ex = make_executor(executor, workers=workers, scheduler=scheduler, processes=processes,
+                                   threads=threads)
+            study = calibrate_study(study, folder, cal_ex, resume, progress or (lambda msg: None))
         return _run_in(study, folder, ex, resume, progress)
 
 
