@@ -90,6 +90,6 @@ def fit_strength(evaluate: Callable[[float], float], initial: float, target: flo
     except _Stop as stop:
         if stop.reason == "budget":
             note = f"max_runs ({max_runs}) reached before the tolerance"
-    best = min(trials, key=lambda t: abs(_residual(t[1], target)))
+    best = min(trials, key=lambda t: abs(math.log(t[1] / target)) if 0 < t[1] < math.inf else math.inf)
     converged = math.isfinite(best[1]) and abs(best[1] / target - 1.0) <= tolerance
     return StrengthFit(best[0], best[1], len(trials), converged, "" if converged else note, trials)

@@ -1,0 +1,156 @@
+"""The calibration stage (calibrate:): the log-strength root find, a real fit on a tiny mode-I plate whose value
+the study's runs use, resume, and one-line errors for bad calibrate: input."""
+from __future__ import annotations
+
+import copy
+import math
+
+import pandas as pd
+import pytest
+
+from pdfail.cli.main import main
+from pdfail.io.files import read_json
+from pdfail.study.strength_fit import fit_strength
+
+from .conftest import CASE, study_dict, write_study
+
+# ---------------------------------------------------------------- the root find on a synthetic observable
+
+
+@pytest.mark.parametrize("initial", [1e-3, 0.3, 40.0])
+@pytest.mark.parametrize("power", [0.5, 1.0, 2.0])
+def test_root_find_hits_a_monotone_observable_in_few_runs(initial, power):
+    calls = []
+
+    def obs(s):
+        calls.append(s)
+        return 700.0 * s**power + 3.0 * math.sin(s)  # monotone for s > 0 with these powers near the root
+
+    target = 700.0 * 1.7**power
+    fit = fit_strength(obs, initial, target, factor=2.0, tolerance=0.005, max_runs=30)
+    assert fit.converged and abs(obs(fit.value) / target - 1) <= 0.005
+    # bracketing takes ceil(|ln(s*/s0)| / ln 2) + 1 runs; Brent needs a handful more
+    bracket = math.ceil(abs(math.log(1.7 / initial)) / math.log(2.0)) + 1
+    assert fit.runs == len(calls) - 1 <= bracket + 6
+    assert fit.trials == [(c, obs(c)) for c in calls[:-1]]
+
+
+def test_root_find_treats_no_failure_as_too_strong():
+    # an initiation time: t = s^2 while the bond breaks before t_end = 4, none (+inf) for s >= 2
+    fit = fit_strength(lambda s: s * s if s < 2.0 else math.inf, 50.0, 1.21, factor=3.0, tolerance=0.01)
+    assert fit.converged and abs(fit.value - 1.1) < 0.011 and fit.runs <= 12
+
+
+def test_root_find_is_bounded_and_says_why_it_stopped():
+    fit = fit_strength(lambda s: s, 1.0, 1000.0, factor=1.5, tolerance=0.01, max_runs=4)
+    assert not fit.converged and fit.runs == 4 and "max_runs" in fit.note
+    assert fit.value == pytest.approx(1.5**3)  # the closest of the four
+    jump = fit_strength(lambda s: 1.0 if s < 1.3 else 3.0, 1.0, 2.0, factor=2.0, tolerance=0.01, max_runs=40)
+    assert not jump.converged and jump.runs < 40 and "jumps" in jump.note
+
+
+# ---------------------------------------------------------------- a real calibration on a tiny mode-I plate
+MODE1 = copy.deepcopy(CASE)
+MODE1.update(name="tiny_mode1", description="tiny PMMA plate, central crack normal to the pull",
+             precracks=[{"start": [0.012, 0.02], "end": [0.028, 0.02]}],
+             output={"snapshots": 4, "history_every": 1})  # the peak force of every step
+TARGET_KN = 1.5
+CALIBRATE = {"case": {"file": "case.yaml"}, "observable": "peak_force", "load": {"set": "top", "component": "y"},
+             "target": {"value": TARGET_KN, "unit": "kN", "source": "test target"}, "tolerance": 0.02,
+             "factor": 1.5, "max_runs": 10}
+
+
+def cal_study(**over):
+    return study_dict(cases=[{"file": "case.yaml", "reference": False}],
+                      criteria=[{"name": "critical_stretch", "label": "cs"}], sweeps=[{"type": "m", "m": [2]}],
+                      calibrate={**CALIBRATE, **over})
+
+
+@pytest.fixture(scope="module")
+def calibrated(tmp_path_factory):
+    from pdfail.study.expand import load_study
+    from pdfail.study.runner import run_study
+
+    root = tmp_path_factory.mktemp("calibrated")
+    path = write_study(root, cal_study(), MODE1)
+    rows = run_study(load_study(path), root / "out", executor="local", workers=2, progress=None)
+    return path, root / "out", rows
+
+
+def test_calibration_fits_the_peak_force_at_each_resolution(calibrated):
+    _, out, _ = calibrated
+    cal = pd.read_csv(out / "calibration.csv")
+    assert sorted(zip(cal["horizon_mm"], cal["m"], strict=True)) == [(4.0, 2.0), (4.0, 3.0)]
+    assert cal["converged"].all() and (cal["strength"] == "s0").all()
+    assert (abs(cal["achieved"] / TARGET_KN - 1) <= 0.02).all() and (cal["runs"] <= 10).all()
+    for r in cal.itertuples():  # the achieved value is the peak of a real run folder's history
+        folder = out / "calibration" / "cs" / f"d4mm_m{r.m:g}"
+        peaks = []
+        for run in sorted(folder.iterdir()):
+            man = read_json(run / "manifest.json")
+            h = pd.read_csv(run / "history.csv")
+            peaks.append((man["criterion_resolved"]["s0_resolved"], h["top.fy_N"].abs().max()))
+        assert len(peaks) == r.runs
+        s0, peak = min(peaks, key=lambda p: abs(p[1] / 1e3 / TARGET_KN - 1))
+        assert s0 == pytest.approx(r.value) and peak / 1e3 == pytest.approx(r.achieved, rel=1e-6)
+        default = peaks[0][0]  # the first guess: s0 from G0; the target is far from what it gives
+        assert abs(r.value / default - 1) > 0.1
+
+
+def test_study_runs_use_the_fitted_strength(calibrated):
+    _, out, rows = calibrated
+    cal = pd.read_csv(out / "calibration.csv").set_index("m")
+    assert len(rows) == 2
+    for rid, row in rows.items():
+        assert row["status"] == "ok"
+        man = read_json(out / "runs" / rid / "manifest.json")
+        fit = cal.loc[man["m"]]
+        assert man["calibration"]["value"] == pytest.approx(fit["value"]) and man["calibration"]["converged"]
+        assert man["criterion_resolved"]["s0_resolved"] == pytest.approx(fit["value"])
+        # the study case is the calibration case: its peak force is the calibrated one
+        assert abs(row["peak_force_N"] / 1e3 / TARGET_KN - 1) <= 0.02
+    report = (out / "report.md").read_text()
+    assert "## Calibration" in report and "test target" in report
+
+
+def test_resume_reuses_calibration_runs(calibrated, tmp_path):
+    import shutil
+
+    from pdfail.study.expand import load_study
+    from pdfail.study.runner import run_study
+
+    path, out, rows = calibrated
+    dest = tmp_path / "out"
+    shutil.copytree(out, dest)
+    stamps = {p: p.stat().st_mtime_ns for p in dest.glob("**/manifest.json")}
+    again = run_study(load_study(path), dest, executor="local", workers=2, resume=True, progress=None)
+    assert {p: p.stat().st_mtime_ns for p in dest.glob("**/manifest.json")} == stamps  # nothing ran again
+    cal = pd.read_csv(dest / "calibration.csv")
+    assert all(f"{n} runs reused" in note for n, note in zip(cal["runs"], cal["note"], strict=True))
+    assert pd.read_csv(out / "calibration.csv")["value"].tolist() == cal["value"].tolist()
+    assert {k: v["peak_force_N"] for k, v in again.items()} == {k: v["peak_force_N"] for k, v in rows.items()}
+
+
+# ---------------------------------------------------------------- bad calibrate: input
+BAD = {
+    "unknown key": ({"bogus": 1}, "calibrate.bogus: unknown key"),
+    "unit of another observable": ({"target": {"value": 1.0, "unit": "ms", "source": "x"}},
+                                   "target.unit 'ms' is not a unit of peak_force"),
+    "no source": ({"target": {"value": 1.0, "unit": "kN"}}, "calibrate.target.source: required key missing"),
+    "factor not above 1": ({"factor": 1.0}, "calibrate.factor"),
+    "unknown label": ({"initial": {"nope": 0.01}}, "calibrate.initial.nope: 'nope' is not a criterion label"),
+    "unknown set": ({"load": {"set": "middle", "component": "y"}}, "calibrate.load.set: unknown node set"),
+    "unknown case": ({"case": {"case": "no_such_case"}}, "calibrate.case.case: unknown case 'no_such_case'"),
+    "case file missing": ({"case": {"file": "nope.yaml"}}, "calibrate.case.file: case file 'nope.yaml' not found"),
+    "bad observable": ({"observable": "kink"}, "calibrate.observable"),
+}
+
+
+@pytest.mark.parametrize("name", list(BAD))
+def test_bad_calibrate_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, name):
+    over, expected = BAD[name]
+    path = write_study(tmp_path, cal_study(**over), MODE1)
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("pdfail: error: ") and expected in err and "\n" not in err
+    assert not (tmp_path / "out").exists()
