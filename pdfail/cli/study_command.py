@@ -37,6 +37,10 @@ def _cmd_study(args) -> int:
             print(f"{s.case:<{width}}  {crit:<{cw}}  delta={s.horizon * 1e3:g} mm  m={s.m:g}  "
                   f"dx={s.dx * 1e3:.4g} mm  ({s.sweep})  {s.run_id}")
         print(f"{len(study.runs)} runs", file=sys.stderr)
+        if study.calibration:  # fitted first (pdfail.study.calibration): criteria x resolutions
+            fits = sum(j.strength is not None for j in study.calibration)
+            print(f"first {fits} calibration fits (criterion x resolution, at most "
+                  f"{study.calibration[0].max_runs} runs each)", file=sys.stderr)
         return 0
     if args.out is None:
         raise PdfailError("--out DIR is required (unless --list)")

@@ -154,3 +154,30 @@ def test_bad_calibrate_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, n
     err = capsys.readouterr().err.strip()
     assert err.startswith("pdfail: error: ") and expected in err and "\n" not in err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_criterion_without_strength_runs_uncalibrated_and_says_so(tmp_path):
+    from dataclasses import replace
+
+    from pdfail.study.calibration import calibrate_study
+    from pdfail.study.expand import load_study
+
+    class NoExecutor:  # nothing may run: the only criterion declares no strength
+        def start(self, tasks):
+            raise AssertionError("no calibration run expected")
+
+    study = load_study(write_study(tmp_path, cal_study(), MODE1))
+    study.calibration = [replace(j, strength=None) for j in study.calibration]
+    out = tmp_path / "out"
+    out.mkdir()
+    cal_st = calibrate_study(study, out, NoExecutor(), False, lambda msg: None)
+    cal = pd.read_csv(out / "calibration.csv")
+    assert len(cal) == 2 and cal["note"].str.startswith("uncalibrated").all() and not cal["converged"].any()
+    assert [r.config_hash for r in cal_st.runs] == [r.config_hash for r in study.runs]  # params unchanged
+    assert all(r.extra_manifest["calibration"]["note"].startswith("uncalibrated") for r in cal_st.runs)
+
+
+def test_list_says_the_calibration_runs_first(tmp_path, capsys):
+    path = write_study(tmp_path, cal_study(), MODE1)
+    assert main(["study", str(path), "--list"]) == 0
+    assert "first 2 calibration fits" in capsys.readouterr().err
