@@ -181,3 +181,45 @@ def test_list_says_the_calibration_runs_first(tmp_path, capsys):
     path = write_study(tmp_path, cal_study(), MODE1)
     assert main(["study", str(path), "--list"]) == 0
     assert "first 2 calibration fits" in capsys.readouterr().err
+
+
+def test_initiation_time_calibration_matches_the_first_broken_bond(tmp_path):
+    from pdfail.study.expand import load_study
+    from pdfail.study.runner import run_study
+
+    data = cal_study(observable="initiation_time", target={"value": 20.0, "unit": "us", "source": "t"},
+                     tolerance=0.05)
+    data["calibrate"].pop("load")
+    data["sweeps"] = []
+    st = load_study(write_study(tmp_path, data, MODE1))
+    run_study(st, tmp_path / "out", executor="local", workers=1, progress=None)
+    (fit,) = pd.read_csv(tmp_path / "out" / "calibration.csv").itertuples()
+    assert fit.converged and abs(fit.achieved / 20.0 - 1) <= 0.05
+    runs = sorted((tmp_path / "out" / "calibration" / "cs" / "d4mm_m3").iterdir())
+    firsts = []
+    for run in runs:  # the achieved time is the first step at which a bond broke in one of the runs
+        h = pd.read_csv(run / "history.csv")
+        broke = h[h["broken_pairs"] > 0]
+        firsts.append(broke["time_s"].iloc[0] * 1e6 if len(broke) else math.inf)
+    assert min(firsts, key=lambda t: abs(t / 20.0 - 1)) == pytest.approx(fit.achieved)
+    assert len(set(firsts)) > 1  # the strength moved the initiation time
+
+
+def test_the_pmma_target_follows_from_the_calibration_case_by_the_lefm_formula():
+    """P = 2 b t K_Ic / (F(a/b) sqrt(pi a)), F = (1 - 0.025 l^2 + 0.06 l^4) sqrt(sec(pi l / 2)) (Tada, Paris &
+    Irwin), K_Ic = sqrt(E G0): computed from the shipped case file, against the example study's target."""
+    from pdfail.config.case_file import load_case
+    from pdfail.study.expand import load_study
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[2] / "studies"
+    cfg = load_case(root / "cases" / "cct_pmma_mode1.yaml")
+    (crack,) = cfg.precracks
+    a = abs(crack.end[0] - crack.start[0]) / 2
+    b = (cfg.body.max[0] - cfg.body.min[0]) / 2
+    lam = a / b
+    F = (1 - 0.025 * lam**2 + 0.06 * lam**4) * math.sqrt(1 / math.cos(math.pi * lam / 2))
+    P = 2 * b * cfg.thickness * math.sqrt(cfg.material.E * cfg.material.G0) / (F * math.sqrt(math.pi * a))
+    st = load_study(root / "calibrated_scb.yaml")
+    assert st.cfg.calibrate is not None and st.cfg.calibrate.target_si == pytest.approx(P, rel=1e-3)
+    assert F == pytest.approx(1.0724, abs=1e-4) and lam == pytest.approx(1 / 3)
+    assert {j.strength for j in st.calibration} == {"s0", "sigma_t"}
