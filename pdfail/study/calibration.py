@@ -215,7 +215,7 @@ def calibrate_study(study: Study, out: Path, ex, resume: bool, say: Callable[[st
         ex.start(len(todo))
         say(f"{study.cfg.name}: calibration, {len(todo)} fits on {ex.name} executor ({ex.workers} workers)")
         try:
-            futs = {ex.submit(calibrate_job, j, str(out), resume, key=f"calibration-{j.folder}"): j for j in todo}
+            futs = {ex.submit(calibrate_job, j, str(out), resume, key=j.folder.replace("/", "-")): j for j in todo}
             for fut in ex.as_completed(list(futs)):
                 j = futs[fut]
                 try:

@@ -217,9 +217,9 @@ def test_the_pmma_target_follows_from_the_calibration_case_by_the_lefm_formula()
     a = abs(crack.end[0] - crack.start[0]) / 2
     b = (cfg.body.max[0] - cfg.body.min[0]) / 2
     lam = a / b
-    F = (1 - 0.025 * lam**2 + 0.06 * lam**4) * math.sqrt(1 / math.cos(math.pi * lam / 2))
-    P = 2 * b * cfg.thickness * math.sqrt(cfg.material.E * cfg.material.G0) / (F * math.sqrt(math.pi * a))
+    f_ab = (1 - 0.025 * lam**2 + 0.06 * lam**4) * math.sqrt(1 / math.cos(math.pi * lam / 2))
+    P = 2 * b * cfg.thickness * math.sqrt(cfg.material.E * cfg.material.G0) / (f_ab * math.sqrt(math.pi * a))
     st = load_study(root / "calibrated_scb.yaml")
     assert st.cfg.calibrate is not None and st.cfg.calibrate.target_si == pytest.approx(P, rel=1e-3)
-    assert F == pytest.approx(1.0724, abs=1e-4) and lam == pytest.approx(1 / 3)
+    assert f_ab == pytest.approx(1.0724, abs=1e-4) and lam == pytest.approx(1 / 3)
     assert {j.strength for j in st.calibration} == {"s0", "sigma_t"}
