@@ -125,6 +125,10 @@ def plan_calibration(study: Study, crits: list, registry: Any, dirs: list[Path])
         if key not in study.labels:
             raise ConfigError(f"{key!r} is not a criterion label of the study; labels: {', '.join(study.labels)}",
                               file=file, field=f"calibrate.initial.{key}")
+    for ce, label in crits:
+        if label in cal.initial and registry[ce.name].strength is None:
+            raise ConfigError(f"criterion {ce.name!r} declares no strength to calibrate", file=file,
+                              field=f"calibrate.initial.{label}")
     entry = CaseEntry(case=cal.case) if isinstance(cal.case, str) else cal.case
     base = _resolve_case(entry, "calibrate.case", dirs, study.path.parent, file)
     obs = _observable_set(cal, base[0], file)

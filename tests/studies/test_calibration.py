@@ -223,3 +223,4 @@ def test_the_pmma_target_follows_from_the_calibration_case_by_the_lefm_formula()
     assert st.cfg.calibrate is not None and st.cfg.calibrate.target_si == pytest.approx(P, rel=1e-3)
     assert f_ab == pytest.approx(1.0724, abs=1e-4) and lam == pytest.approx(1 / 3)
     assert {j.strength for j in st.calibration} == {"s0", "sigma_t"}
+
