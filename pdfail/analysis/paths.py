@@ -192,10 +192,11 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     x (n,2) m on the uniform node grid of spacing dx; tips [(x, y)] m. Pre-crack damage is left out by
     ``exclude`` (bool mask of nodes) and/or ``initial_damage`` (nodes already >= threshold at t = 0).
     Only skeleton parts within ``attach_radius`` (default 4 dx) of a tip are kept; branches shorter than
-    ``min_branch`` (default 3 dx) are skeleton spurs and dropped (branch 0 of a tip is always kept); ``closing`` (3x3 binary closing before
-    thinning) bridges one-node gaps in patchy fields but moves junctions outward. Branch numbers run over all tips, in the
-    order of ``tips``; branch 0 of each tip starts at the tip itself and is its main crack: the route with the
-    longest part off the bridges to other tips (module doc), i.e. the longest route when there is no bridge.
+    ``min_branch`` (default 3 dx) are skeleton spurs and dropped (branch 0 of a tip is always kept);
+    ``closing`` (3x3 binary closing before thinning) bridges one-node gaps in patchy fields but moves junctions
+    outward. Branch numbers run over all tips, in the order of ``tips``; branch 0 of each tip starts at the tip
+    itself and is its main crack: the route with the longest part off the bridges to other tips (module doc),
+    i.e. the longest route when there is no bridge.
     """
     threshold = check_threshold(threshold)
     x = np.asarray(x, float)

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ..io.files import write_text
-from ..solver.relaxation import ADRSettings, LoadStep, Relaxation
 from ..solver.observables import EnergyLedger
+from ..solver.relaxation import ADRSettings, LoadStep, Relaxation
 from ..solver.simulation import Simulation
 from .build import BuiltCase
 from .history import ENERGY_COLUMNS as _ALL_ENERGY
@@ -64,7 +64,7 @@ class LoadStepLog:
         led.reaction_work += float((f_mean * du).sum())
         self._last = now
         U, W, B = led.strain_energy(sim), led.external_work, led.broken_bond_energy
-        row += sets + [U, W, B, W - (U + B - led.initial_energy), float(sim.broken_pairs)]
+        row += [*sets, U, W, B, W - (U + B - led.initial_energy), float(sim.broken_pairs)]
         self.rows.append(row)
         self.write()
 

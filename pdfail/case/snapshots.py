@@ -43,7 +43,7 @@ def result_arrays(sim: Simulation, snaps: list[tuple[float, np.ndarray]], broken
     }
     for key, frames in (snap_fields or {}).items():
         arrays[key] = np.stack(frames) if frames else np.zeros((0, d.n_nodes))
-    if sim.stress is not None:
+    if sim.stress is not None and sim.stress_valid is not None:
         arrays["stress"] = sim.stress.T.copy()
         arrays["stress_valid"] = sim.stress_valid.copy()
     return arrays
@@ -80,7 +80,7 @@ class Snapshots:
         if self.vtu_every:
             f["snap_u"].append(sim.u.T.astype(np.float32))
             f["snap_v"].append(sim.v.T.astype(np.float32))
-            if "snap_stress" in f and sim.stress is not None:
+            if "snap_stress" in f and sim.stress is not None and sim.stress_valid is not None:
                 f["snap_stress"].append(sim.stress.T.astype(np.float32))
                 f["snap_stress_valid"].append(sim.stress_valid.copy())
         if self.series is not None and (k % self.vtu_every == 0 or last):

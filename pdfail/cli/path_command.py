@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 
 
-def _run_case(run_dir: str, case_file: str | None):
+def _run_case(run_dir: str, case_file: str | Path | None):
     """The run's case: the manifest's resolved configuration, checked against ``case_file`` when given."""
     from ..config.case_file import load_case, parse_case
     from ..errors import ConfigError

@@ -95,7 +95,8 @@ def rayleigh_wave_speed(E: float, nu: float, rho: float, plane: str = "stress") 
 
 
 def bond_micromodulus(E: float, thickness: float, horizon: float, plane: str = "stress") -> float:
-    """Bond-based 2D micromodulus, omega = 1: 9E/(pi h delta^3) plane stress, 48E/(5 pi h delta^3) plane strain (REFERENCE §5)."""
+    """Bond-based 2D micromodulus, omega = 1: 9E/(pi h delta^3) plane stress, 48E/(5 pi h delta^3) plane strain
+    (REFERENCE §5)."""
     if plane == "stress":
         return 9.0 * E / (math.pi * thickness * horizon**3)
     return 48.0 * E / (5.0 * math.pi * thickness * horizon**3)

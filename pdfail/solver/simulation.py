@@ -295,7 +295,8 @@ class Simulation:
     def state(self) -> dict[str, np.ndarray]:
         """Everything the next step depends on (copies): motion, clock, bond flags, bond work; the fields the
         step recomputes (forces, dilatation, stress) are left out. :meth:`restore` continues bit-identically."""
-        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "f": self.f.copy(), "alive": self.alive.copy(),
+        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "f": self.f.copy(),
+               "alive": self.alive.copy(),
                "clock": np.array([self.time]), "counts": np.array([self.step_count, self.broken_pairs], np.int64),
                "ready": np.array(self._ready)}
         if self.work is not None:
