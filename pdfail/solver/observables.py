@@ -25,59 +25,54 @@ correction's work too.
 """
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numba as nb
 import numpy as np
+
+from ..model.bond_expressions import INLINE, extension
 
 if TYPE_CHECKING:  # pragma: no cover
     from .simulation import Simulation
 
 
 
-@nb.njit(cache=True, inline="always")
-def _w(i, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B):
-    """W_i (J/m^3): theta_i = (2f/m_i) sum omega |xi| e beta V over intact bonds, W_i = (a/2) theta_i^2 +
-    (B/(2 m_i)) sum omega beta V (e - theta_i |xi|/3)^2 (as lps.strain_energy_density)."""
-    a, b = row_ptr[i], row_ptr[i + 1]
-    acc = 0.0
-    for k in range(a, b):
+@nb.njit(**INLINE)
+def _w(i, bonds, alive, st, lps, u, a_vol):
+    """W_i (J/m^3), LPS strain energy density (REFERENCE §2, as lps.strain_energy_density): with w = omega beta V,
+    theta_i = (2f/m_i) S1 and W_i = (a/2) theta_i^2 + (B/(2 m_i)) sum w (e - theta_i |xi|/3)^2, the last sum
+    expanded as S2 - (2 theta_i/3) S1 + (theta_i/3)^2 S3 so that one pass over the intact bonds gives
+    S1 = sum w |xi| e, S2 = sum w e^2 and S3 = sum w |xi|^2."""
+    ux, uy = u[0], u[1]
+    s1 = s2 = s3 = 0.0
+    for k in range(bonds.row_ptr[i], bonds.row_ptr[i + 1]):
         if alive[k]:
-            s = sid[k]
-            j = col[k]
-            yx = s_xi_x[s] + ux[j] - ux[i]
-            yy = s_xi_y[s] + uy[j] - uy[i]
-            L = s_len[s]
-            acc += s_wv[s] * L * (math.sqrt(yx * yx + yy * yy) - L)
-    th = two_f * inv_m[i] * acc
-    dev = 0.0
-    for k in range(a, b):
-        if alive[k]:
-            s = sid[k]
-            j = col[k]
-            yx = s_xi_x[s] + ux[j] - ux[i]
-            yy = s_xi_y[s] + uy[j] - uy[i]
-            L = s_len[s]
-            ed = math.sqrt(yx * yx + yy * yy) - L - th * L / 3.0
-            dev += s_wv[s] * ed * ed
-    return 0.5 * a_vol * th * th + 0.5 * B * inv_m[i] * dev
+            s = bonds.sid[k]
+            j = bonds.col[k]
+            L = st.length[s]
+            e = extension(st.xi_x[s], st.xi_y[s], L, ux[j] - ux[i], uy[j] - uy[i])
+            w = st.wv[s]
+            s1 += w * L * e
+            s2 += w * e * e
+            s3 += w * L * L
+    th = lps.two_f * lps.inv_m[i] * s1
+    dev = s2 - (2.0 * th / 3.0) * s1 + (th / 3.0) ** 2 * s3
+    return 0.5 * a_vol * th * th + 0.5 * lps.B * lps.inv_m[i] * dev
 
 
 @nb.njit(parallel=True, cache=True, nogil=True)
-def node_energy(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B, out):
+def node_energy(nodes, bonds, alive, st, lps, u, a_vol, out):
     """out[t] = W_i of node i = nodes[t] (:func:`_w`), in parallel: for the whole body."""
     for t in nb.prange(len(nodes)):
-        out[t] = _w(nodes[t], row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B)
+        out[t] = _w(nodes[t], bonds, alive, st, lps, u, a_vol)
 
 
 @nb.njit(cache=True, nogil=True)
-def node_energy_serial(nodes, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol,
-                       B, out):
+def node_energy_serial(nodes, bonds, alive, st, lps, u, a_vol, out):
     """:func:`node_energy` on one thread: for the few end nodes of the bonds broken in a step, where waking the
     thread pool twice a step would cost more than the sums (and much more on a busy machine)."""
     for t in range(len(nodes)):
-        out[t] = _w(nodes[t], row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, s_wv, ux, uy, inv_m, two_f, a_vol, B)
+        out[t] = _w(nodes[t], bonds, alive, st, lps, u, a_vol)
 
 
 #: Below this many nodes :meth:`EnergyLedger.node_energy` stays on one thread.
@@ -229,12 +224,11 @@ class EnergyLedger:
     # ---------------------------------------------------------------- state quantities
     def node_energy(self, sim: Simulation, nodes: np.ndarray) -> np.ndarray:
         """W_i (J/m^3) of ``nodes`` at the current displacement and bonds."""
-        m, d = sim.model, sim.model.disc
-        st = d.stencil
+        m = sim.model
         out = np.empty(len(nodes))
         kernel = node_energy_serial if len(nodes) < SERIAL_NODES else node_energy
-        kernel(np.asarray(nodes, np.int64), d.row_ptr, d.col, d.sid, sim.alive, st.xi_x, st.xi_y, st.length, m.s_wv,
-               sim.u[0], sim.u[1], m.inv_m, m.two_f, m.energy_coefficient(), m.B, out)
+        kernel(np.asarray(nodes, np.int64), m.bonds, sim.alive, m.tables, m.constants, sim.u,
+               m.energy_coefficient(), out)
         return out
 
     def strain_energy(self, sim: Simulation) -> float:
