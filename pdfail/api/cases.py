@@ -44,7 +44,7 @@ def run(case: CaseCfg | dict | str | os.PathLike, out: str | os.PathLike | None 
 
     ``out=None`` writes nothing; a folder writes ``result.npz`` and ``manifest.json`` there as ``pdfail run``
     does. ``progress``: a progress bar on stderr (None: when stderr is a terminal). ``threads``: numba threads
-    (None: NUMBA_NUM_THREADS when set, else every core). An unstable run returns its result so far with
+    (None: NUMBA_NUM_THREADS when set, else the cores not busy with other processes). An unstable run returns its result so far with
     ``status == "unstable"`` and a warning; an interrupted one (Ctrl-C) with ``status == "interrupted"``.
     """
     from ..case.run import run_case

@@ -80,5 +80,5 @@ def add_bench_command(subparsers) -> None:
     b.add_argument("--m", type=float, default=4.0)
     b.add_argument("--steps", type=int, default=200)
     b.add_argument("--warmup", type=int, default=20)
-    b.add_argument("--threads", type=int, default=None, help="numba threads (default: NUMBA_NUM_THREADS or all cores)")
+    b.add_argument("--threads", type=int, default=None, help="numba threads (default: NUMBA_NUM_THREADS, else the cores not busy with other processes)")
     b.set_defaults(func=_cmd_bench)

@@ -39,5 +39,5 @@ def add_run_command(subparsers) -> None:
     r.add_argument("case", help="a case YAML file, or the name of a shipped case (pdfail cases)")
     r.add_argument("--out", required=True, help="output folder (result.npz, manifest.json)")
     r.add_argument("--threads", type=positive,
-                   help="numba threads (default: NUMBA_NUM_THREADS when set, else every core)")
+                   help="numba threads (default: NUMBA_NUM_THREADS when set, else the cores not busy with other processes)")
     r.set_defaults(func=_cmd_run)

@@ -149,6 +149,10 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         raise PdfailError("bench needs nodes >= 64, steps >= 1 and m >= 1")
     if threads:
         numba.set_num_threads(threads)
+    else:
+        from .threads import default_threads
+
+        numba.set_num_threads(max(1, min(default_threads(), int(numba.config.NUMBA_NUM_THREADS))))  # type: ignore[attr-defined]
     _check_memory(nodes, m, criterion)
     material = material if material is not None else bench_material()
     # compile every kernel on a tiny plate first, so the baseline is taken after compilation

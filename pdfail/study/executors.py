@@ -32,6 +32,15 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def _free(tasks: int) -> int | None:
+    """Free cores when they can matter (fewer runs than cores), else None (all)."""
+    if tasks >= available_cores():
+        return None
+    from ..solver.threads import free_cores
+
+    return free_cores()
+
+
 def env_threads() -> int | None:
     """An explicit ``NUMBA_NUM_THREADS`` of this process's environment, or None; a bad value is a one-line error."""
     text = os.environ.get("NUMBA_NUM_THREADS", "").strip()
@@ -56,12 +65,14 @@ class Plan:
 
 
 def plan(cores: int, workers: int | None, tasks: int, threads: int | None = None,
-         env: int | None = None) -> Plan:
+         env: int | None = None, free: int | None = None) -> Plan:
     """Workers and numba threads per worker.
 
     Threads come from ``threads`` (``--threads``), else ``env`` (an explicit ``NUMBA_NUM_THREADS``), else the
-    cores are shared: cores // workers each. Workers come from ``workers`` (``--workers``), else
-    cores // threads (at least one), and never more than there are tasks.
+    ``free`` cores (default: all; :func:`pdfail.solver.threads.free_cores`) are shared: free // workers each.
+    Workers come from ``workers`` (``--workers``), else cores // threads (at least one), and never more than
+    there are tasks. Single-threaded workers only share a busy core; a multi-threaded run on one waits at every
+    barrier, so only threads follow the free cores.
     """
     tasks = max(tasks, 1)
     fixed = threads or env
@@ -73,8 +84,11 @@ def plan(cores: int, workers: int | None, tasks: int, threads: int | None = None
         t = fixed
     else:
         n = min(workers or cores, tasks)
-        t = max(1, cores // n)
+        idle = cores if free is None else max(1, min(free, cores))
+        t = max(1, idle // n)
         why = f"{cores} cores shared by {n} workers{' (--workers)' if workers else ''}"
+        if idle < cores and t < cores // n:
+            why += f" ({cores - idle} busy with other processes)"
     if n < (workers or n):
         why += f"; {tasks} runs to do"
     if n * t > cores:
@@ -143,7 +157,7 @@ class LocalExecutor:
                                             initargs=(os.getpid(), markers))
 
     def start(self, tasks: int) -> None:
-        p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads())
+        p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads(), _free(tasks))
         self.workers, self.threads, self.why = p.workers, p.threads, p.why
         self.markers = tempfile.mkdtemp(prefix="pdfail-workers-")
         self._new_pool()
@@ -258,9 +272,9 @@ class DaskExecutor:
             self.workers = len(self.client.scheduler_info().get("workers", {}))
             self.threads = self.requested_threads or "auto"
             self.why = ("threads from --threads" if self.requested_threads else
-                        "each worker's host cores // the worker's own thread count, or its NUMBA_NUM_THREADS")
+                        "one per task slot of each worker (its --nthreads), or the worker's NUMBA_NUM_THREADS")
             return
-        p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads())
+        p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads(), _free(tasks))
         kw: dict[str, Any] = {"env": {"NUMBA_NUM_THREADS": str(p.threads)}} if self.processes else {}
         with spawn_environment():  # its worker processes, too, do not import from the current folder
             self.cluster = LocalCluster(n_workers=p.workers, threads_per_worker=1, processes=self.processes,

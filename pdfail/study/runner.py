@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import PdfailError
 from ..io.files import read_json, write_json
-from .executors import available_cores, env_threads, make_executor
+from .executors import env_threads, make_executor
 from .expand import METRIC_KEYS, RunSpec, Study
 from .locking import study_folder
 from .supervision import mark_interrupted, mark_run
@@ -28,19 +28,29 @@ COMPLETE = ("ok", "unstable")
 
 # ---------------------------------------------------------------- the task
 def _set_threads(threads: int | str | None) -> None:
-    """Set numba's thread count in this worker: an int, None (leave it), or "auto" (on a Dask worker: its own
-    explicit NUMBA_NUM_THREADS, else the host's cores shared between the worker's task threads)."""
+    """Set numba's thread count in this worker: an int, None (leave it), or "auto" (on a Dask worker:
+    :func:`dask_task_threads`)."""
     import numba
 
     if threads == "auto":
         try:
             from distributed import get_worker
 
-            threads = env_threads() or max(1, available_cores() // max(1, get_worker().state.nthreads))
+            get_worker()  # ValueError when not on a Dask worker
+            threads = dask_task_threads(env_threads())
         except (ImportError, ValueError, AttributeError, PdfailError):
             threads = None
     if threads:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+
+
+def dask_task_threads(env: int | None) -> int:
+    """Numba threads for one task on a Dask worker: the worker's explicit NUMBA_NUM_THREADS (``env``), else one.
+    A worker's ``--nthreads`` is its core budget and it runs that many tasks at once, one per task thread, and
+    several workers may share a host (``--nworkers``), which a worker cannot see; so the worker's numba threads
+    in all follow its own thread count. Sharing the host's cores instead oversubscribed it when workers shared
+    it (measured in docs/performance.md)."""
+    return env or 1
 
 
 def _one_line(exc: BaseException) -> str:

@@ -104,3 +104,87 @@ def test_run_threads_flag_and_environment(tmp_path):
 
     assert run(["--out", "a", "--threads", "1"]) == 1
     assert run(["--out", "b"], {"NUMBA_NUM_THREADS": "1"}) == 1
+
+
+@pytest.mark.parametrize("cores, tasks, free, expect", [
+    (2, 1, 2, (1, 2)),   # one run on an idle machine: both cores
+    (2, 1, 1, (1, 1)),   # one run beside a busy process: the free core only, no barrier waits on the busy one
+    (8, 2, 5, (2, 2)),   # 5 free cores shared by 2 workers
+    (2, 8, 1, (2, 1)),   # single-threaded workers are not cut: they only share a busy core
+])
+def test_plan_threads_follow_the_free_cores(cores, tasks, free, expect):
+    p = plan(cores, None, tasks, free=free)
+    assert (p.workers, p.threads) == expect
+    assert ("busy with other processes" in p.why) == (expect[1] < cores // expect[0])
+
+
+@pytest.mark.parametrize("busy, free", [(0.0, 2), (0.3, 2), (0.6, 1), (1.4, 1), (2.0, 1)])
+def test_free_cores_rounds_the_busy_cpus(monkeypatch, busy, free):
+    from pdfail.solver import threads
+
+    ticks = iter([(0, 0), (int(busy * 100), 200)])  # 2 CPUs x 100 ticks, `busy` CPUs' worth of them busy
+    monkeypatch.setattr(threads.os, "sched_getaffinity", lambda pid: {0, 1})
+    monkeypatch.setattr(threads, "_busy_ticks", lambda cpus: next(ticks))
+    assert threads.free_cores(sample_s=0.0) == free
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 CPUs")
+def test_free_cores_leaves_out_a_cpu_a_busy_process_holds():
+    from pdfail.solver.threads import free_cores
+
+    cpus = sorted(os.sched_getaffinity(0))
+    spin = subprocess.Popen([sys.executable, "-c", f"import os; os.sched_setaffinity(0, {{{cpus[0]}}})\nwhile 1: pass"])
+    try:
+        import time
+        time.sleep(0.3)
+        assert free_cores(sample_s=0.3) <= len(cpus) - 1
+    finally:
+        spin.kill()
+        spin.wait()
+
+
+def test_run_without_threads_takes_the_free_cores(monkeypatch):
+    import numba
+
+    from pdfail.solver import threads
+
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
+    monkeypatch.setattr(threads, "free_cores", lambda: 1)
+    before = numba.get_num_threads()
+    try:
+        assert threads.use_threads(None) == 1
+    finally:
+        numba.set_num_threads(before)
+
+
+def test_dask_workers_run_one_numba_thread_per_task_thread(monkeypatch):
+    """An external cluster (--scheduler) of 2 workers x 1 thread on this host: each task runs numba on 1 thread,
+    not on every core; a worker's own NUMBA_NUM_THREADS still wins (dask_task_threads)."""
+    distributed = pytest.importorskip("distributed")
+    from pdfail.study.executors import DaskExecutor
+    from pdfail.study.runner import dask_task_threads
+
+    assert dask_task_threads(None) == 1 and dask_task_threads(3) == 3
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
+
+    def numba_threads_on_worker(threads):
+        import numba
+
+        from pdfail.study.runner import _set_threads
+
+        _set_threads(threads)
+        return int(numba.config.NUMBA_NUM_THREADS), int(numba.get_num_threads())
+
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  silence_logs=40) as lc:
+        ex = DaskExecutor(scheduler=lc.scheduler_address)
+        ex.start(tasks=2)
+        try:
+            assert ex.threads == "auto" and "one per task slot" in ex.why
+            futures = [ex.submit(numba_threads_on_worker, key=f"t{i}") for i in range(2)]
+            got = [f.result(timeout=120) for f in futures]
+        finally:
+            ex.close()
+    pool = got[0][0]
+    assert pool >= 2 or len(os.sched_getaffinity(0)) < 2  # numba's pool is every core, so 1 is a choice
+    assert all(g == (pool, 1) for g in got)
