@@ -59,9 +59,14 @@ def _one_line(exc: BaseException) -> str:
 
 
 def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | str | None = None) -> dict[str, Any]:
-    """Run (``mode="run"``) or only re-analyse (``"analyse"``) one run; never raises for a bad run."""
+    """Run (``mode="run"``) or only re-analyse (``"analyse"``) one run; never raises for a bad run.
+
+    ``row.json`` keeps the run's ``timing`` beside its row: ``solver_s`` (the time loop, the manifest's wall_s),
+    ``setup_s`` (everything else of the simulation: imports and compilation in a fresh worker, parsing, building
+    the model, writing the results) and ``analysis_s`` (crack path and metrics)."""
     from ..config.case_file import parse_case
 
+    t_enter = time.perf_counter()
     row = spec.base_row()
     try:
         _set_threads(threads)
@@ -74,6 +79,7 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
             man = run_case(cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra).manifest
         else:
             man = read_json(rdir / "manifest.json")
+        t_solved = time.perf_counter()
         row.update(nodes=man["nodes"], bonds=man["bonds"], steps=man["steps"], wall_s=man["wall_s"],
                    dx_mm=man["dx"] * 1e3, status=man["status"], error=" ".join(str(man.get("error", "")).split()))
         if row["status"] not in COMPLETE:
@@ -89,7 +95,10 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
             if row["status"] == "ok":
                 row["status"] = "failed"
             row["error"] = "; ".join(filter(None, [row["error"], f"path analysis: {_one_line(exc)}"]))
-        write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row})
+        solver_s = float(man["wall_s"]) if mode == "run" else 0.0
+        timing = {"solver_s": solver_s, "setup_s": round(t_solved - t_enter - solver_s, 3),
+                  "analysis_s": round(time.perf_counter() - t_solved, 3)}
+        write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row, "timing": timing})
     except KeyboardInterrupt:
         row.update(status="interrupted", error="interrupted by the user")
     except Exception as exc:  # noqa: BLE001 - never stop the other runs
@@ -211,5 +220,7 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
     finally:
         if ex is not None:
             ex.close()
+    t_out = time.monotonic()
     write_outputs(study, out, rows)
+    say(f"{study.cfg.name}: tables, figures and report in {_fmt_s(time.monotonic() - t_out)}")
     return rows

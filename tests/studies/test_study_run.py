@@ -55,6 +55,8 @@ def test_summary_columns_and_values(local_study):
         man = read_json(run / "manifest.json")
         assert man["status"] == "ok" and man["run_id"] == rid and man["study"] == "tiny"
         assert man["threads"] == threads
+        timing = read_json(run / "row.json")["timing"]  # the per-run overhead, measured beside the solver time
+        assert timing["solver_s"] == man["wall_s"] and timing["setup_s"] >= 0 and timing["analysis_s"] >= 0
 
 
 def test_comparison_and_report(local_study):
