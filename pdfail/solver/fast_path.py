@@ -59,12 +59,16 @@ def _has_pattern(i, p, row_ptr, col, sid, NS, SID, D):
 def _add_pattern(i, P, row_ptr, col, sid, NS, SID, D):
     """Store row i's shape as pattern P, doubling the tables when full; returns the tables."""
     if P == len(NS):
+        # element loops, not slice assignments: a slice assignment compiles numba's broadcasting checks and
+        # their error-message formatting, which took most of this function's compile time (measured)
         NS2 = np.zeros(2 * P, np.int64)
         SID2 = np.zeros((2 * P, SID.shape[1]), np.int64)
         D2 = np.zeros((2 * P, D.shape[1]), np.int64)
-        NS2[:P] = NS[:P]
-        SID2[:P] = SID[:P]
-        D2[:P] = D[:P]
+        for r in range(P):
+            NS2[r] = NS[r]
+            for q in range(SID.shape[1]):
+                SID2[r, q] = SID[r, q]
+                D2[r, q] = D[r, q]
         NS, SID, D = NS2, SID2, D2
     a = row_ptr[i]
     m = row_ptr[i + 1] - a
@@ -259,4 +263,4 @@ class Runs:
         near = self.node_run[d.col[bonds]]
         near = np.unique(near[near >= 0])
         near = near[self.active[near] == 1]
-        _update_open(near, self.tables, self.zlo, self.zhi)
+        _update_open(near.astype(np.int64), self.tables, self.zlo, self.zhi)  # one specialisation: int64 ids
