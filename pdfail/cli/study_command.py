@@ -63,8 +63,8 @@ def add_study_command(subparsers) -> None:
     s.add_argument("--workers", type=positive,
                    help="parallel runs (default: cores // threads, or one per core when no thread count is given)")
     s.add_argument("--threads", type=positive,
-                   help="numba threads per worker (default: NUMBA_NUM_THREADS when set, else the free cores // workers; "
-                        "1 per task on a Dask worker)")
+                   help="numba threads per worker (default: NUMBA_NUM_THREADS when set, else the free cores "
+                        "// workers; 1 per task on a Dask worker)")
     s.add_argument("--scheduler", help="dask scheduler address, e.g. tcp://host:8786 (default: a LocalCluster)")
     s.add_argument("--resume", action="store_true",
                    help="skip runs whose manifest matches the resolved configuration; rerun failed ones")
