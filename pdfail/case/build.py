@@ -6,7 +6,7 @@ before discretising (pdfail.case.limits).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from shapely.geometry import LineString
@@ -46,6 +46,13 @@ class BuiltCase:
     n_steps: int
     initial_velocity: tuple[np.ndarray, np.ndarray]
     protected: np.ndarray | None = None
+    end_time: float = 0.0  # s: the explicit run's duration; the adr solver's load steps span it
+
+    history_sets: dict[str, np.ndarray] = field(default_factory=dict)  # the node sets of history.csv
+
+    @property
+    def quasi_static(self) -> bool:
+        return self.cfg.solver.type == "adr"
 
     def simulation(self) -> Simulation:
         extra = frozenset(self.cfg.output.fields)
@@ -176,11 +183,22 @@ def _time_step(cfg: CaseCfg, model: Model, err: _Errors) -> tuple[float, float, 
     return dt, dt_stable, tc.step_count(dt)
 
 
+def _check_solver(cfg: CaseCfg, err: _Errors) -> None:
+    """The adr solver relaxes to static states: a mass damping or initial velocities would be ignored."""
+    if cfg.solver.type != "adr":
+        return
+    if cfg.damping > 0:
+        raise err("damping", "the adr solver chooses its own damping; remove damping (explicit solver only)")
+    if cfg.initial_conditions:
+        raise err("initial_conditions", "initial velocities have no meaning for the quasi-static adr solver")
+
+
 def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
     """Discretise and assemble a case; raises ConfigError naming the file and field on bad input."""
     err = _Errors(file)
     check_time_scale(cfg, file=file)
     check_memory(cfg, file=file)
+    _check_solver(cfg, err)
     shape = make_shape(cfg.body)
     disc = _discretise(cfg, shape, err)
     material = cfg.material.to_material()
@@ -194,5 +212,19 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
         criterion = make_criterion(cfg.criterion.name, cfg.criterion.params, criterion_context(disc, material),
                                    file=file)
     dt, dt_stable, n_steps = _time_step(cfg, model, err)
+    end_time = cfg.time.end_time if cfg.time.end_time is not None else n_steps * dt
+    if cfg.solver.type == "adr":
+        n_steps = cfg.solver.load_steps
     return BuiltCase(cfg, shape, disc, model, nodes.sets, loading, criterion, dt, dt_stable, n_steps, velocity,
-                     protected)
+                     protected, end_time, _history_sets(cfg, nodes))
+
+
+def _history_sets(cfg: CaseCfg, nodes: _NodeSets) -> dict[str, np.ndarray]:
+    """{name: nodes} of history.csv (pdfail.case.history.history_set_names); unknown names name their field."""
+    from .history import history_set_names
+
+    if cfg.output.load is not None:
+        nodes("output.load.set", cfg.output.load.set)
+    for i, name in enumerate(cfg.output.history):
+        nodes(f"output.history.{i}", name)
+    return {name: nodes.sets[name] for name in history_set_names(cfg)}

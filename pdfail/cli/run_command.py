@@ -1,6 +1,8 @@
-"""``pdfail run CASE --out DIR [--threads N]``: one simulation into a run folder (result.npz, manifest.json).
+"""``pdfail run CASE --out DIR [--threads N] [--quiet] [--restart]``: one simulation into a run folder
+(result.npz, manifest.json, history.csv; with ``output.vtu`` result.pvd and vtu/), with progress on stderr.
 
-CASE is a case file or the name of a shipped case (``pdfail cases``).
+CASE is a case file or the name of a shipped case (``pdfail cases``). ``--restart`` continues from the folder's
+checkpoint (``output.checkpoint_every``; docs/quasi-static.md), refused for a checkpoint of another case.
 """
 from __future__ import annotations
 
@@ -20,9 +22,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     path = resolve(args.case, "case")
     cfg = load_case(path)
-    outcome = run_case(cfg, args.out, file=str(path))
+    outcome = run_case(cfg, args.out, file=str(path), restart=args.restart,
+                       progress="off" if args.quiet else "auto")
     m = outcome.manifest
-    msg = (f"{cfg.name}: {m['status']} - {m['nodes']} nodes, {m['bonds']} bonds, {m['steps']} steps, "
+    msg = (f"{cfg.name}: {m['status']} - {m['nodes']} nodes, {m['bonds']} bonds, {m['steps']} "
+           f"{'load steps' if m.get('solver') == 'adr' else 'steps'}, "
            f"{m['broken_pairs']} pairs broken, {m['wall_s']:.1f} s on {m['threads']} threads -> {args.out}")
     print(msg)
     if outcome.status == "unstable":
@@ -39,5 +43,10 @@ def add_run_command(subparsers) -> None:
     r.add_argument("case", help="a case YAML file, or the name of a shipped case (pdfail cases)")
     r.add_argument("--out", required=True, help="output folder (result.npz, manifest.json)")
     r.add_argument("--threads", type=positive,
-                   help="numba threads (default: NUMBA_NUM_THREADS when set, else the cores not busy with other processes)")
+                   help="numba threads (default: NUMBA_NUM_THREADS when set, else the cores not busy with other "
+                        "processes)")
+    r.add_argument("--restart", action="store_true",
+                   help="continue from the checkpoint in --out (written with output.checkpoint_every)")
+    r.add_argument("--quiet", action="store_true",
+                   help="no progress (default: a bar on a terminal, a line every 10 %% otherwise)")
     r.set_defaults(func=_cmd_run)

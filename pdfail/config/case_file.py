@@ -307,12 +307,57 @@ class CriterionCfg(Strict):
                                                                      "schema: pdfail criteria --json)")
 
 
+class LoadObservableCfg(Strict):
+    """The load-displacement curve of a run: force and mean displacement of one node set along one axis."""
+
+    set: str = Field(description="node set (its force and mean displacement in history.csv)")
+    component: Literal["x", "y"] = Field(description="the axis of the force and the displacement")
+
+
 class OutputCfg(Strict):
     """What the run folder keeps besides the final state."""
 
     snapshots: PositiveCount = Field(10, description="damage snapshots kept in result.npz (evenly spaced in steps)")
     fields: list[Literal["stress"]] = Field(default_factory=list, description="extra fields computed and saved: "
                                                                               "stress")
+    checkpoint_every: PositiveCount | None = Field(
+        None, description="write checkpoint.npz every this many steps (explicit solver) or converged load steps "
+                          "(adr solver), for pdfail run --restart; none: no checkpoint (docs/quasi-static.md)")
+    # history, load-displacement and ParaView output (docs/outputs.md)
+    history: list[str] = Field(default_factory=list, description=(
+        "extra node sets in history.csv (sets with a boundary condition or a load are always there)"))
+    history_every: PositiveCount | None = Field(None, description=(
+        "steps between history.csv rows; default max(50, steps / 5000)"))
+    load: LoadObservableCfg | None = Field(None, description=(
+        "the set and component of the load-displacement curve (peak force in studies); default: the first "
+        "boundary condition with a non-zero prescribed motion"))
+    vtu: Flag | PositiveCount = Field(False, description=(
+        "ParaView output (vtu/ folder, result.pvd): true = a frame at every snapshot, N = at every N-th"))
+
+
+# ---------------------------------------------------------------- solver (docs/quasi-static.md)
+class ExplicitSolverCfg(Strict):
+    """Velocity-Verlet time integration of the dynamic problem (the default)."""
+
+    type: Literal["explicit"] = Field("explicit", description="explicit dynamics over time.end_time (or steps)")
+
+
+class ADRSolverCfg(Strict):
+    """Quasi-static loading by adaptive dynamic relaxation (Kilic & Madenci 2010; pdfail.solver.relaxation)."""
+
+    type: Literal["adr"] = Field(description="adaptive dynamic relaxation, displacement-controlled load steps")
+    load_steps: PositiveCount = Field(
+        description="load steps N (dimensionless): step k holds the boundary motion of time k end_time / N")
+    tolerance: PositiveFinite = Field(
+        1e-4, lt=1.0, description="converged when ||L + b|| over the free degrees of freedom <= tolerance x "
+                                  "||external forces and reactions|| (dimensionless)")
+    max_iterations: PositiveCount = Field(
+        100_000, description="ADR iterations allowed per equilibrium solve (dimensionless); more is an error")
+    max_reequilibrations: PositiveCount = Field(
+        50, description="times one load step may break bonds and re-equilibrate (dimensionless)")
+
+
+SolverCfg = Annotated[ExplicitSolverCfg | ADRSolverCfg, Field(discriminator="type")]
 
 
 class CaseCfg(Strict):
@@ -338,6 +383,7 @@ class CaseCfg(Strict):
     time: TimeCfg = Field(description="run length and time step")
     criterion: CriterionCfg | None = Field(None, description="failure criterion (none: elastic run)")
     output: OutputCfg = Field(OutputCfg(), description="snapshots and extra fields")
+    solver: SolverCfg = Field(ExplicitSolverCfg(), description="explicit dynamics (default) or quasi-static adr")
 
 
 

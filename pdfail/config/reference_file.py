@@ -26,6 +26,25 @@ class TransformCfg(Strict):
     offset: Vec2 = Field((0.0, 0.0), description="translation [x, y] added last, in the CSV's units")
 
 
+class ForceUnitsCfg(Strict):
+    """Units of an experimental force-displacement CSV."""
+
+    displacement: Literal["mm", "m"] = Field("mm", description="unit of the displacement column")
+    force: Literal["N", "kN"] = Field("N", description="unit of the force column")
+
+
+class ForceDisplacementCfg(Strict):
+    """An experimental load-displacement curve (pdfail.analysis.load_displacement, docs/outputs.md)."""
+
+    csv: str = Field(description="CSV of the curve, relative to the reference file's folder")
+    columns: tuple[str, str] | None = Field(None, description="the displacement and force columns (default: the "
+                                                              "first two)")
+    units: ForceUnitsCfg = Field(ForceUnitsCfg(), description="units of the two columns")
+    set: str = Field(description="the case's node set the curve belongs to")
+    component: Literal["x", "y"] = Field(description="the axis of the force and the displacement")
+    sign: Literal[1, -1] = Field(1, description="case-frame values = sign x the CSV's (-1: compression given > 0)")
+
+
 class ReferenceCfg(Strict):
     """A reference crack path: a CSV of points (``csv``) or a theory line (``start_mm``, ``angle_deg``,
     ``length_mm``)."""
@@ -47,6 +66,8 @@ class ReferenceCfg(Strict):
         None, description="data row (0 = the first after the header) holding an origin: it is subtracted from "
                           "the other points and is not a point itself")
     transform: TransformCfg = Field(TransformCfg(), description="scale, rotation and offset into the case frame")
+    force_displacement: ForceDisplacementCfg | None = Field(
+        None, description="an experimental load-displacement curve of the same test (docs/outputs.md)")
     kink_angle_deg: Finite | None = Field(None, description="direction of first growth, degrees counter-clockwise "
                                                             "from +x (default: fitted to the path)")
     start_mm: Vec2 | None = Field(None, description="theory line: start [x, y] (the crack tip) in the case "

@@ -8,6 +8,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Discriminator, Field, Tag, model_validator
 
+from .case_file import LoadObservableCfg
 from .files import Strict
 from .types import Finite, Flag, PositiveCount, PositiveFinite, Vec2
 
@@ -70,6 +71,10 @@ class CaseEntry(Strict):
     time: TimeOverride | None = Field(None, description="overrides of the case's time keys")
     discretization: ResolutionOverride | None = Field(None, description="the case's base (delta, m)")
     sweeps: list[SweepCfg] | None = Field(None, description="replaces the study-level sweeps for this case")
+    load: LoadObservableCfg | None = Field(None, description=(
+        "set and component of the load-displacement curve (peak_force_N); replaces the case's output.load"))
+    analysis_time: PositiveFinite | None = Field(None, description=(
+        "s; the crack path is analysed at the damage snapshot nearest this time instead of the end"))
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -135,6 +140,8 @@ class OutputsCfg(Strict):
     overlay: Flag = Field(True, description="draw each case's paths over its reference (overlay.png)")
     damage_maps: Flag = Field(True, description="draw the final damage of each run")
     convergence: Flag = Field(True, description="draw metrics against delta and m when the study sweeps them")
+    load_displacement: Flag = Field(True, description="<case>/load_displacement.png: every criterion's curve")
+    damage_evolution: Flag = Field(True, description="runs/<run_id>/damage_evolution.png: a strip of snapshots")
     threshold: Finite = Field(0.35, gt=0.0, lt=1.0, description="damage level (0, 1) above which a node is on "
                                                                 "the crack path, dimensionless")
     rank_by: list[Literal[RANK_METRICS]] = Field(  # type: ignore[valid-type]

@@ -10,9 +10,17 @@ tension only), so every criterion takes its defaults from it; a case file's mate
 replace it. The report echoes the
 material and the criterion's ``describe()``, and the time per step spent in the criterion's ``propose``.
 
-bond_updates_per_s = directed bonds x steps / seconds. bytes_per_bond = growth of peak RSS over a baseline
-taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
+``solver="adr"`` times adaptive dynamic relaxation iterations on the same plate instead
+(:mod:`pdfail.solver.relaxation`: forces, damping estimate, update; the criterion is evaluated at converged
+states only, so not in the timed iterations), relaxing the pre-strained state with the rows held.
+
+bond_updates_per_s = directed bonds x steps (or iterations) / seconds. bytes_per_bond = growth of peak RSS over
+a baseline taken after imports and compilation (a tiny plate is run first), divided by directed bonds: the model's own
 memory, set-up transients (family search, volume correction) included.
+
+``history_every`` N > 0 measures the cost of history.csv (:mod:`pdfail.case.history`: the energy ledger every
+step, a row every N steps into a temporary file) on the same plate: the timed steps alternate without and with
+the ledger, each timed, and a row is timed every N steps (``history_cost_pct``, see :func:`_paired`).
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ import math
 import os
 import resource
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -139,9 +148,23 @@ def _check_memory(nodes: int, m: float, criterion: str | None) -> None:
                           f"only {avail / 2**30:.1f} GiB available")
 
 
+def _advance(sim, solver: str) -> Callable[[int], None]:
+    """n explicit steps, or n ADR iterations of the plate held at its pre-strain (``solver="adr"``)."""
+    if solver == "explicit":
+        return lambda n: sim.run(n, check_every=max(n, 1))
+    if solver != "adr":
+        raise PdfailError(f"bench: unknown solver {solver!r}; known: explicit, adr")
+    from .relaxation import ADRSettings, Relaxation
+
+    relax = Relaxation(sim, ADRSettings(1), end_time=1.0)
+    relax.prescribe(1.0)
+    return relax.iterate
+
+
 def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: int = 20,
               criterion: str | None = "critical_stretch", params: dict[str, Any] | None = None,
-              threads: int | None = None, material=None, thickness: float = THICKNESS) -> dict[str, Any]:
+              threads: int | None = None, material=None, thickness: float = THICKNESS,
+              solver: str = "explicit", history_every: int = 0) -> dict[str, Any]:
     """Time the standard plate; ``material``/``thickness`` replace the bench's (e.g. a case file's)."""
     import numba
 
@@ -153,11 +176,13 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         from .threads import default_threads
 
         numba.set_num_threads(max(1, min(default_threads(), int(numba.config.NUMBA_NUM_THREADS))))  # type: ignore[attr-defined]
+    if history_every and solver != "explicit":
+        raise PdfailError("bench: --history-every times the explicit solver's history; use --solver explicit")
     _check_memory(nodes, m, criterion)
     material = material if material is not None else bench_material()
     # compile every kernel on a tiny plate first, so the baseline is taken after compilation
     tiny = standard_plate(400, m, criterion, params, material, thickness)
-    tiny.run(3)
+    _advance(tiny, solver)(3)
     del tiny
     gc.collect()
     baseline = _rss_bytes()
@@ -167,10 +192,17 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     t_setup = time.perf_counter()
     sim = standard_plate(nodes, m, criterion, params, material, thickness)
     setup_s = time.perf_counter() - t_setup
-    sim.run(warmup)
+    history = _history(sim, history_every)
+    advance = _advance(sim, solver)
+    advance(warmup)
     timer = ProposeTimer(sim.criterion) if sim.criterion is not None else None
+    paired: dict[str, Any] = {}
     t0 = time.perf_counter()
-    sim.run(steps, check_every=max(steps, 1))
+    if history is None:
+        advance(steps)
+    else:
+        paired = _paired(sim, history[0], steps, history_every)
+        history[1].cleanup()
     seconds = time.perf_counter() - t0
     peak = _peak_bytes()
     bonds = sim.model.n_bonds
@@ -182,10 +214,57 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         "seconds": seconds,
         "threads": int(numba.get_num_threads()),
         "criterion": criterion or "none",
+        "solver": solver,
         "bond_updates_per_s": bonds * steps / seconds,
         "bytes_per_bond": round((peak - baseline) / bonds, 2),
         "setup_s": round(setup_s, 3), "broken_pairs": sim.broken_pairs, "peak_rss_exact": exact_peak,
         "step_s": seconds / steps, "propose_s_per_step": timer.seconds / steps if timer else 0.0,
         "material": dataclasses.asdict(material), "thickness": thickness,
         "params": sim.criterion.describe() if sim.criterion is not None else None,
+        "history_every": history_every, **paired,
     }
+
+
+def _history(sim, every: int):
+    """With ``every`` > 0: (a HistoryWriter of the held rows into a temporary history.csv, its folder), as a
+    run folder's history is written (energy ledger every step, a row every ``every`` steps); else None."""
+    if every <= 0:
+        return None
+    import tempfile
+
+    from ..case.history import HistoryWriter
+
+    folder = tempfile.TemporaryDirectory(prefix="pdfail-bench-")
+    held = {f"held_{k}": c.nodes for k, c in enumerate(sim.loading.constraints)}
+    writer = HistoryWriter(f"{folder.name}/history.csv", sim, held)
+    writer.record(sim)  # compiled (or loaded from numba's cache) before the clock starts
+    return writer, folder
+
+
+def _paired(sim, writer, steps: int, every: int) -> dict[str, Any]:
+    """The cost of history on the same simulation, interleaved step by step: steps alternately without the
+    energy ledger and with it (its per-step hooks and its broken-bond energy when bonds break), each timed,
+    and a history row after every ``every`` steps, timed. Adjacent steps see the same machine load, so the
+    ratio of the median step times is steady even on a busy machine where whole runs differ by 2x.
+    ``history_cost_pct`` = ledger overhead + row / (every steps)."""
+    ledger, bonds = sim.ledger, sim.model.n_bonds
+    times: dict[bool, list[float]] = {False: [], True: []}
+    rows: list[float] = []
+    for s in range(steps):
+        on = s % 2 == 1
+        sim.ledger = ledger if on else None
+        t = time.perf_counter()
+        sim.step()
+        times[on].append(time.perf_counter() - t)
+        if (s + 1) % every == 0:
+            t = time.perf_counter()
+            writer.record(sim)
+            rows.append(time.perf_counter() - t)
+    writer.close()
+    sim.ledger = ledger
+    plain, with_ledger = (float(np.median(times[k])) for k in (False, True))
+    row = float(np.median(rows)) if rows else 0.0
+    ledger_pct = 100.0 * (with_ledger / plain - 1)
+    return {"step_s": plain, "step_with_ledger_s": with_ledger, "row_s": row, "rows": len(rows),
+            "bond_updates_per_s_no_history": bonds / plain, "ledger_overhead_pct": ledger_pct,
+            "history_cost_pct": ledger_pct + 100.0 * row / (every * plain)}

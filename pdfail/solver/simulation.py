@@ -23,6 +23,7 @@ from .kernels import bonds as bond_kernels
 from .kernels import csr, grid, integrate
 from .kernels.arguments import ShapeTensors, State
 from .loading import Loading
+from .observables import EnergyLedger
 
 
 class Simulation:
@@ -70,6 +71,7 @@ class Simulation:
         self.broken_pairs = 0
         self._size = float(np.ptp(d.x, axis=0).max() + d.dx)
         self._ready = False
+        self.ledger: EnergyLedger | None = None  # energy bookkeeping (pdfail.solver.observables), when attached
         if criterion is not None:
             mat = model.material
             ctx = CriterionContext(mat, d.horizon, d.dx, d.thickness, d.influence, n, nb, d.stencil)
@@ -203,6 +205,8 @@ class Simulation:
         """One velocity-Verlet step (paper eq. 9), then the criterion's proposal is applied."""
         if not self._ready:
             self._prepare()
+        if self.ledger is not None:
+            self.ledger.begin(self)
         dt, t = self.dt, self.time
         self.loading.before_drift(t, dt, self.u, self.v, self.a)
         integrate.verlet_drift(self.u, self.v, self.a, dt)
@@ -213,6 +217,8 @@ class Simulation:
         self.time = t + dt
         self.step_count += 1
         self.loading.after_kick(self.time, dt, self.v, self.a)
+        if self.ledger is not None:
+            self.ledger.end(self)
         if self.criterion is not None:
             self._apply(call_propose(self.criterion, self.fields()))
 
@@ -237,8 +243,11 @@ class Simulation:
             keep = ~(self.protected[src] | self.protected[d.col[ks]])
             ks, src = ks[keep], src[keep]
         if len(ks):
-            self.broken_pairs += bond_kernels.break_bonds(self._bonds, self.alive, ks)
             ends = np.unique(np.concatenate([src, d.col[ks]]))  # K and the fast path change only here
+            before = self.ledger.before_break(self, ends) if self.ledger is not None else None
+            self.broken_pairs += bond_kernels.break_bonds(self._bonds, self.alive, ks)
+            if self.ledger is not None:
+                self.ledger.after_break(self, ends, before)
             self.runs.bonds_changed(ends)
             if self.stress is not None:
                 self._update_shape_tensors(ends)
@@ -261,26 +270,62 @@ class Simulation:
                 f"displacement {umax:.3g} m exceeds the body size {self._size:.3g} m; reduce dt"
             )
 
-    def run(
-        self,
-        n_steps: int,
-        *,
-        every: int = 0,
-        on_output: Callable[[Simulation], None] | None = None,
-        progress: Callable[[int], None] | None = None,
-        check_every: int = 20,
-    ) -> float:
-        """Advance ``n_steps``; call ``on_output`` every ``every`` steps. Returns the wall time (s)."""
+    def run(self, n_steps: int, *, every: int = 0, on_output: Callable[[Simulation], None] | None = None,
+            progress: Callable[[int], None] | None = None, check_every: int = 20,
+            on_step: Callable[[Simulation], None] | None = None) -> float:
+        """Advance ``n_steps``; call ``on_output`` when the step count is a multiple of ``every`` and after the
+        last step, and ``on_step`` after every step. Counts are the run's (``step_count``), so a run continued
+        from a checkpoint keeps the schedule of an uninterrupted one. Returns the wall time (s)."""
         t0 = _time.perf_counter()
-        for s in range(1, n_steps + 1):
+        end = self.step_count + n_steps
+        for _ in range(n_steps):
             self.step()
-            if s % check_every == 0 or s == n_steps:
+            s = self.step_count
+            if s % check_every == 0 or s == end:
                 self.check_stable()
-            if every and on_output is not None and (s % every == 0 or s == n_steps):
+            if every and on_output is not None and (s % every == 0 or s == end):
                 on_output(self)
+            if on_step is not None:
+                on_step(self)
             if progress is not None:
                 progress(1)
         return _time.perf_counter() - t0
+
+    # ------------------------------------------------------------------ checkpoint
+    def state(self) -> dict[str, np.ndarray]:
+        """Everything the next step depends on (copies): motion, clock, bond flags, bond work; the fields the
+        step recomputes (forces, dilatation, stress) are left out. :meth:`restore` continues bit-identically."""
+        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "f": self.f.copy(),
+               "alive": self.alive.copy(),
+               "clock": np.array([self.time]), "counts": np.array([self.step_count, self.broken_pairs], np.int64),
+               "ready": np.array(self._ready)}
+        if self.work is not None:
+            out.update(work=self.work.copy(), e_old=self._e_old.copy(), t_old=self._t_old.copy())
+        return out
+
+    def restore(self, state: dict[str, np.ndarray]) -> None:
+        """Continue from :meth:`state`. The fast-path partition is rebuilt as the run left it (the initial runs,
+        less those that lost a bond since), so every node takes the same kernels as before the interruption."""
+        d = self.model.disc
+        for name in ("u", "v", "a", "f"):
+            if name in state:  # f: the last forces, for the energy ledger's first step (pdfail.solver.observables)
+                getattr(self, name)[:] = state[name]
+        self.time = float(state["clock"][0])
+        self.step_count, self.broken_pairs = (int(c) for c in state["counts"])
+        self.alive[:] = d.alive0
+        self.runs.reset(self.alive)
+        self.alive[:] = state["alive"]
+        src = np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))
+        lost = np.unique(src[(d.alive0 != 0) & (self.alive == 0)])
+        if len(lost):
+            self.runs.bonds_changed(lost)
+        if self.stress is not None:
+            self._update_shape_tensors(np.arange(d.n_nodes))
+        if self.work is not None:
+            self.work[:] = state["work"]
+            self._e_old[:] = state["e_old"]
+            self._t_old[:] = state["t_old"]
+        self._ready = bool(state["ready"])
 
     # ------------------------------------------------------------------ derived quantities
     def damage(self) -> np.ndarray:

@@ -59,7 +59,8 @@ def _one_line(exc: BaseException) -> str:
 
 
 def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | str | None = None) -> dict[str, Any]:
-    """Run (``mode="run"``) or only re-analyse (``"analyse"``) one run; never raises for a bad run.
+    """Run (``mode="run"``), continue from its checkpoint (``"restart"``) or only re-analyse (``"analyse"``) one
+    run; never raises for a bad run.
 
     ``row.json`` keeps the run's ``timing`` beside its row: ``solver_s`` (the time loop, the manifest's wall_s),
     ``setup_s`` (everything else of the simulation: imports and compilation in a fresh worker, parsing, building
@@ -72,11 +73,12 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
         _set_threads(threads)
         cfg = parse_case(spec.case_data, file=spec.case_file)
         rdir = Path(run_dir)
-        if mode == "run":
+        if mode in ("run", "restart"):  # restart: continue from the run folder's checkpoint (pdfail.case.restart)
             from ..case.run import run_case
 
             extra = {"study": spec.study, "run_id": spec.run_id, "criterion_label": spec.label, "sweep": spec.sweep}
-            man = run_case(cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra).manifest
+            man = run_case(cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra,
+                           restart=mode == "restart").manifest
         else:
             man = read_json(rdir / "manifest.json")
         t_solved = time.perf_counter()
@@ -85,9 +87,12 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
         if row["status"] not in COMPLETE:
             return row
         try:
+            from ..analysis.load_displacement import load_metrics
             from ..analysis.run_analysis import analyse_run
 
-            _, metrics = analyse_run(rdir, cfg, spec.reference, threshold=spec.threshold)
+            _, metrics = analyse_run(rdir, cfg, spec.reference, threshold=spec.threshold, time=spec.analysis_time)
+            metrics.update(load_metrics(rdir / "history.csv", spec.load,
+                                        getattr(spec.reference, "force_displacement", None)))
             for k in METRIC_KEYS:
                 if k in metrics and metrics[k] is not None:
                     row[k] = float(metrics[k])
@@ -95,7 +100,7 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
             if row["status"] == "ok":
                 row["status"] = "failed"
             row["error"] = "; ".join(filter(None, [row["error"], f"path analysis: {_one_line(exc)}"]))
-        solver_s = float(man["wall_s"]) if mode == "run" else 0.0
+        solver_s = float(man["wall_s"]) if mode != "analyse" else 0.0
         timing = {"solver_s": solver_s, "setup_s": round(t_solved - t_enter - solver_s, 3),
                   "analysis_s": round(time.perf_counter() - t_solved, 3)}
         write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row, "timing": timing})
@@ -145,6 +150,17 @@ def _fmt_s(s: float) -> str:
     return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
 
 
+def _run_speed(row: dict[str, Any]) -> str:
+    """`` (1200 steps in 0:14, 86 steps/s, peak 1.2e+03 N)`` for a run that ran, else ``""``."""
+    try:
+        steps, wall = int(row["steps"]), float(row["wall_s"])
+    except (KeyError, TypeError, ValueError):
+        return ""
+    peak = row.get("peak_force_N")
+    peak_txt = f", peak {peak:.3g} N" if isinstance(peak, float) and math.isfinite(peak) else ""
+    return f" ({steps} steps in {_fmt_s(wall)}, {steps / wall if wall > 0 else 0:.0f} steps/s{peak_txt})"
+
+
 def stderr_progress(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -169,6 +185,7 @@ def run_study(study: Study, out: str | Path, *, executor: str = "local", workers
 
 def _run_in(study: Study, out: Path, ex, resume: bool,
             progress: Callable[[str], None] | None) -> dict[str, dict[str, Any]]:
+    from ..case.restart import has_checkpoint
     from ..report.outputs import write_outputs
     from ..report.tables import write_progress
 
@@ -178,6 +195,8 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
     todo: list[tuple[RunSpec, str]] = []
     for rid, spec in runs.items():
         mode, row = plan_run(spec, out / "runs" / rid, resume)
+        if mode == "run" and resume and has_checkpoint(out / "runs" / rid, spec.config_hash):
+            mode = "restart"  # an interrupted run continues from its checkpoint instead of step 0
         rows[rid] = row if row is not None else spec.base_row()
         if mode != "skip":
             todo.append((spec, mode))
@@ -206,7 +225,7 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
                 el = time.monotonic() - t0
                 write_progress(study, out, rows)
                 say(f"[{done}/{len(todo)}] {spec.run_id}: {row['status']}"
-                    f"{' - ' + row['error'] if row['error'] else ''} | elapsed {_fmt_s(el)}, "
+                    f"{' - ' + row['error'] if row['error'] else ''}{_run_speed(row)} | elapsed {_fmt_s(el)}, "
                     f"ETA {_fmt_s(el / done * (len(todo) - done))}")
     except KeyboardInterrupt as exc:
         held = ex.running() if ex is not None else set()
