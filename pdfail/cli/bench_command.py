@@ -87,7 +87,8 @@ def add_bench_command(subparsers) -> None:
     b.add_argument("--m", type=float, default=4.0)
     b.add_argument("--steps", type=int, default=200)
     b.add_argument("--warmup", type=int, default=20)
-    b.add_argument("--threads", type=int, default=None, help="numba threads (default: NUMBA_NUM_THREADS or all cores)")
+    b.add_argument("--threads", type=int, default=None,
+                   help="numba threads (default: NUMBA_NUM_THREADS, else the cores not busy with other processes)")
     b.add_argument("--solver", choices=["explicit", "adr"], default="explicit",
                    help="time explicit steps (default) or adaptive dynamic relaxation iterations")
     b.add_argument("--history-every", type=int, default=0, metavar="N",
