@@ -58,7 +58,7 @@ def _has_pattern(i, p, row_ptr, col, sid, NS, SID, D):
 @nb.njit(cache=True)
 def _add_pattern(i, P, row_ptr, col, sid, NS, SID, D):
     """Store row i's shape as pattern P, doubling the tables when full; returns the tables."""
-    if P == len(NS):
+    if len(NS) == P:
         # element loops, not slice assignments: a slice assignment compiles numba's broadcasting checks and
         # their error-message formatting, which took most of this function's compile time (measured)
         NS2 = np.zeros(2 * P, np.int64)

@@ -4,8 +4,8 @@ caches the kernels). The model's groups (bonds, stencil tables, LPS constants) a
 Kernels only *read* through these tuples; what a kernel writes is a plain array argument, and inside a
 kernel an array that is written is bound one statement at a time (``fx = f[0]``), never by unpacking
 (``fx, fy = f[0], f[1]``): numba's parallel passes lose track of arrays that pass through a tuple and may
-drop their stores (see :mod:`pdfail.model.bond_expressions`). The arrays are the simulation's own: a tuple is built once and
-sees every in-place update.
+drop their stores (see :mod:`pdfail.model.bond_expressions`). The arrays are the simulation's own: a tuple is
+built once and sees every in-place update.
 """
 
 from __future__ import annotations

@@ -138,9 +138,9 @@ def _run_forces(r, runs, k0, st, state, f, stretch, extremes, want_extremes):
 def force_runs(runs, bonds, st, state, f, stretch, extremes):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) into f (2, n) for the nodes of every active run,
     times the run's uniform surface-correction factor, with the bond stretch e/|xi| into each node's CSR row
-    of ``stretch`` (which must have a slot per bond) and, when ``extremes`` (2, n) has a column per node, each node's largest and smallest
-    stretch (and 0). The solver takes this kernel when the per-bond stretch is wanted. Same terms as
-    :func:`pdfail.solver.kernels.csr.force`."""
+    of ``stretch`` (which must have a slot per bond) and, when ``extremes`` (2, n) has a column per node, each
+    node's largest and smallest stretch (and 0). The solver takes this kernel when the per-bond stretch is
+    wanted. Same terms as :func:`pdfail.solver.kernels.csr.force`."""
     want_extremes = extremes.shape[1] == f.shape[1]
     row_ptr = bonds.row_ptr
     for r in nb.prange(len(runs.start)):
