@@ -45,8 +45,9 @@ def run(case: CaseCfg | dict | str | os.PathLike, out: str | os.PathLike | None 
     ``out=None`` writes nothing; a folder writes ``result.npz``, ``manifest.json`` and ``history.csv`` there
     as ``pdfail run`` does (``Result.history`` holds the history either way). ``progress``: a progress bar on
     stderr (None: when stderr is a terminal; ``"lines"``: a line every 10 %). ``threads``: numba threads
-    (None: NUMBA_NUM_THREADS when set, else every core). An unstable run returns its result so far with
-    ``status == "unstable"`` and a warning; an interrupted one (Ctrl-C) with ``status == "interrupted"``.
+    (None: NUMBA_NUM_THREADS when set, else the cores not busy with other processes). An unstable run returns
+    its result so far with ``status == "unstable"`` and a warning; an interrupted one (Ctrl-C) with
+    ``status == "interrupted"``.
     """
     from ..case.run import run_case
     from ..solver.threads import use_threads

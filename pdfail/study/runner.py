@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import PdfailError
 from ..io.files import read_json, write_json
-from .executors import available_cores, env_threads, make_executor
+from .executors import env_threads, make_executor
 from .expand import METRIC_KEYS, RunSpec, Study
 from .locking import study_folder
 from .supervision import mark_interrupted, mark_run
@@ -28,19 +28,29 @@ COMPLETE = ("ok", "unstable")
 
 # ---------------------------------------------------------------- the task
 def _set_threads(threads: int | str | None) -> None:
-    """Set numba's thread count in this worker: an int, None (leave it), or "auto" (on a Dask worker: its own
-    explicit NUMBA_NUM_THREADS, else the host's cores shared between the worker's task threads)."""
+    """Set numba's thread count in this worker: an int, None (leave it), or "auto" (on a Dask worker:
+    :func:`dask_task_threads`)."""
     import numba
 
     if threads == "auto":
         try:
             from distributed import get_worker
 
-            threads = env_threads() or max(1, available_cores() // max(1, get_worker().state.nthreads))
+            get_worker()  # ValueError when not on a Dask worker
+            threads = dask_task_threads(env_threads())
         except (ImportError, ValueError, AttributeError, PdfailError):
             threads = None
     if threads:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+
+
+def dask_task_threads(env: int | None) -> int:
+    """Numba threads for one task on a Dask worker: the worker's explicit NUMBA_NUM_THREADS (``env``), else one.
+    A worker's ``--nthreads`` is its core budget and it runs that many tasks at once, one per task thread, and
+    several workers may share a host (``--nworkers``), which a worker cannot see; so the worker's numba threads
+    in all follow its own thread count. Sharing the host's cores instead oversubscribed it when workers shared
+    it (measured in docs/performance.md)."""
+    return env or 1
 
 
 def _one_line(exc: BaseException) -> str:
@@ -50,9 +60,14 @@ def _one_line(exc: BaseException) -> str:
 
 def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | str | None = None) -> dict[str, Any]:
     """Run (``mode="run"``), continue from its checkpoint (``"restart"``) or only re-analyse (``"analyse"``) one
-    run; never raises for a bad run."""
+    run; never raises for a bad run.
+
+    ``row.json`` keeps the run's ``timing`` beside its row: ``solver_s`` (the time loop, the manifest's wall_s),
+    ``setup_s`` (everything else of the simulation: imports and compilation in a fresh worker, parsing, building
+    the model, writing the results) and ``analysis_s`` (crack path and metrics)."""
     from ..config.case_file import parse_case
 
+    t_enter = time.perf_counter()
     row = spec.base_row()
     try:
         _set_threads(threads)
@@ -67,6 +82,7 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
                            restart=mode == "restart").manifest
         else:
             man = read_json(rdir / "manifest.json")
+        t_solved = time.perf_counter()
         row.update(nodes=man["nodes"], bonds=man["bonds"], steps=man["steps"], wall_s=man["wall_s"],
                    dx_mm=man["dx"] * 1e3, status=man["status"], error=" ".join(str(man.get("error", "")).split()))
         if row["status"] not in COMPLETE:
@@ -85,7 +101,10 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
             if row["status"] == "ok":
                 row["status"] = "failed"
             row["error"] = "; ".join(filter(None, [row["error"], f"path analysis: {_one_line(exc)}"]))
-        write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row})
+        solver_s = float(man["wall_s"]) if mode != "analyse" else 0.0
+        timing = {"solver_s": solver_s, "setup_s": round(t_solved - t_enter - solver_s, 3),
+                  "analysis_s": round(time.perf_counter() - t_solved, 3)}
+        write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row, "timing": timing})
     except KeyboardInterrupt:
         row.update(status="interrupted", error="interrupted by the user")
     except Exception as exc:  # noqa: BLE001 - never stop the other runs
@@ -227,5 +246,7 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
     finally:
         if ex is not None:
             ex.close()
+    t_out = time.monotonic()
     write_outputs(study, out, rows)
+    say(f"{study.cfg.name}: tables, figures and report in {_fmt_s(time.monotonic() - t_out)}")
     return rows
