@@ -200,14 +200,9 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     """
     threshold = check_threshold(threshold)
     x = np.asarray(x, float)
-    damage = np.asarray(damage, float)
     attach = 4.0 * dx if attach_radius is None else attach_radius
     min_len = 3.0 * dx if min_branch is None else min_branch
-    mask = damage >= threshold
-    if exclude is not None:
-        mask &= ~np.asarray(exclude, bool)
-    if initial_damage is not None:
-        mask &= ~(np.asarray(initial_damage, float) >= threshold)
+    mask = _crack_mask(damage, threshold, exclude, initial_damage)
     empty = pd.DataFrame({"branch": pd.Series([], dtype=int), "x_mm": pd.Series([], dtype=float),
                           "y_mm": pd.Series([], dtype=float)})
     tips = [tuple(map(float, t)) for t in tips]
@@ -227,20 +222,26 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     dist, pred, src = dijkstra(g, indices=sorted(set(valid)), min_only=True, return_predecessors=True)
     bridge = _bridge_nodes(g, dist, pred, src) if len(valid) > 1 else None
     rows = []
-    branch = 0
     for t, s in zip(tips, starts, strict=True):
         if s < 0:
             continue
         nodes = np.flatnonzero((src == s) & np.isfinite(dist))
         for bi, walk in enumerate(_tree_branches(dist, pred, nodes, s, min_len, bridge)):
-            xy = pts[walk]
-            if bi == 0:
-                xy = np.vstack([t, xy])
-            rows.append(pd.DataFrame({"branch": branch, "x_mm": xy[:, 0] * 1e3, "y_mm": xy[:, 1] * 1e3}))
-            branch += 1
+            xy = pts[walk] if bi else np.vstack([t, pts[walk]])  # branch 0 starts at the tip itself
+            rows.append(pd.DataFrame({"branch": len(rows), "x_mm": xy[:, 0] * 1e3, "y_mm": xy[:, 1] * 1e3}))
     if not rows:
         return empty
     return pd.concat(rows, ignore_index=True)
+
+
+def _crack_mask(damage, threshold: float, exclude, initial_damage) -> np.ndarray:
+    """Nodes at or above the threshold, less ``exclude`` and the nodes damaged at t = 0."""
+    mask = np.asarray(damage, float) >= threshold
+    if exclude is not None:
+        mask &= ~np.asarray(exclude, bool)
+    if initial_damage is not None:
+        mask &= ~(np.asarray(initial_damage, float) >= threshold)
+    return mask
 
 
 def branches(path_df: pd.DataFrame) -> list[np.ndarray]:

@@ -166,16 +166,9 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
               threads: int | None = None, material=None, thickness: float = THICKNESS,
               solver: str = "explicit", history_every: int = 0) -> dict[str, Any]:
     """Time the standard plate; ``material``/``thickness`` replace the bench's (e.g. a case file's)."""
-    import numba
-
     if nodes < 64 or steps < 1 or m < 1:
         raise PdfailError("bench needs nodes >= 64, steps >= 1 and m >= 1")
-    if threads:
-        numba.set_num_threads(threads)
-    else:
-        from .threads import default_threads
-
-        numba.set_num_threads(max(1, min(default_threads(), int(numba.config.NUMBA_NUM_THREADS))))  # type: ignore[attr-defined]
+    n_threads = _set_threads(threads)
     if history_every and solver != "explicit":
         raise PdfailError("bench: --history-every times the explicit solver's history; use --solver explicit")
     _check_memory(nodes, m, criterion)
@@ -192,6 +185,38 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     t_setup = time.perf_counter()
     sim = standard_plate(nodes, m, criterion, params, material, thickness)
     setup_s = time.perf_counter() - t_setup
+    seconds, propose_s, paired = _timed(sim, solver, steps, warmup, history_every)
+    peak = _peak_bytes()
+    bonds = sim.model.n_bonds
+    return {
+        "nodes": sim.model.n_nodes, "bonds": bonds, "m": m, "steps": steps, "seconds": seconds,
+        "threads": n_threads, "criterion": criterion or "none", "solver": solver,
+        "bond_updates_per_s": bonds * steps / seconds,
+        "bytes_per_bond": round((peak - baseline) / bonds, 2),
+        "setup_s": round(setup_s, 3), "broken_pairs": sim.broken_pairs, "peak_rss_exact": exact_peak,
+        "step_s": seconds / steps, "propose_s_per_step": propose_s / steps,
+        "material": dataclasses.asdict(material), "thickness": thickness,
+        "params": sim.criterion.describe() if sim.criterion is not None else None,
+        "history_every": history_every, **paired,
+    }
+
+
+def _set_threads(threads: int | None) -> int:
+    """numba threads of the bench: ``threads``, else the free cores (:func:`pdfail.solver.threads.default_threads`)."""
+    import numba
+
+    if threads:
+        numba.set_num_threads(threads)
+    else:
+        from .threads import default_threads
+
+        top = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+        numba.set_num_threads(max(1, min(default_threads(), top)))
+    return int(numba.get_num_threads())
+
+
+def _timed(sim, solver: str, steps: int, warmup: int, history_every: int) -> tuple[float, float, dict[str, Any]]:
+    """(seconds of the timed steps, seconds of them in the criterion's propose, the history timings if any)."""
     history = _history(sim, history_every)
     advance = _advance(sim, solver)
     advance(warmup)
@@ -204,25 +229,7 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
         paired = _paired(sim, history[0], steps, history_every)
         history[1].cleanup()
     seconds = time.perf_counter() - t0
-    peak = _peak_bytes()
-    bonds = sim.model.n_bonds
-    return {
-        "nodes": sim.model.n_nodes,
-        "bonds": bonds,
-        "m": m,
-        "steps": steps,
-        "seconds": seconds,
-        "threads": int(numba.get_num_threads()),
-        "criterion": criterion or "none",
-        "solver": solver,
-        "bond_updates_per_s": bonds * steps / seconds,
-        "bytes_per_bond": round((peak - baseline) / bonds, 2),
-        "setup_s": round(setup_s, 3), "broken_pairs": sim.broken_pairs, "peak_rss_exact": exact_peak,
-        "step_s": seconds / steps, "propose_s_per_step": timer.seconds / steps if timer else 0.0,
-        "material": dataclasses.asdict(material), "thickness": thickness,
-        "params": sim.criterion.describe() if sim.criterion is not None else None,
-        "history_every": history_every, **paired,
-    }
+    return seconds, (timer.seconds if timer else 0.0), paired
 
 
 def _history(sim, every: int):

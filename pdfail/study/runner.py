@@ -87,20 +87,7 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
                    dx_mm=man["dx"] * 1e3, status=man["status"], error=" ".join(str(man.get("error", "")).split()))
         if row["status"] not in COMPLETE:
             return row
-        try:
-            from ..analysis.load_displacement import load_metrics
-            from ..analysis.run_analysis import analyse_run
-
-            _, metrics = analyse_run(rdir, cfg, spec.reference, threshold=spec.threshold, time=spec.analysis_time)
-            metrics.update(load_metrics(rdir / "history.csv", spec.load,
-                                        getattr(spec.reference, "force_displacement", None)))
-            for k in METRIC_KEYS:
-                if k in metrics and metrics[k] is not None:
-                    row[k] = float(metrics[k])
-        except Exception as exc:  # noqa: BLE001 - a failing analysis fails this run only
-            if row["status"] == "ok":
-                row["status"] = "failed"
-            row["error"] = "; ".join(filter(None, [row["error"], f"path analysis: {_one_line(exc)}"]))
+        _analyse_into(row, spec, rdir, cfg)
         solver_s = float(man["wall_s"]) if mode != "analyse" else 0.0
         timing = {"solver_s": solver_s, "setup_s": round(t_solved - t_enter - solver_s, 3),
                   "analysis_s": round(time.perf_counter() - t_solved, 3)}
@@ -110,6 +97,25 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
     except Exception as exc:  # noqa: BLE001 - never stop the other runs
         row.update(status="failed", error=_one_line(exc))
     return row
+
+
+def _analyse_into(row: dict[str, Any], spec: RunSpec, rdir: Path, cfg) -> None:
+    """Crack path, path metrics and load metrics of a finished run into ``row``; a failing analysis fails this
+    run only (status failed, the error kept)."""
+    try:
+        from ..analysis.load_displacement import load_metrics
+        from ..analysis.run_analysis import analyse_run
+
+        _, metrics = analyse_run(rdir, cfg, spec.reference, threshold=spec.threshold, time=spec.analysis_time)
+        metrics.update(load_metrics(rdir / "history.csv", spec.load,
+                                    getattr(spec.reference, "force_displacement", None)))
+        for k in METRIC_KEYS:
+            if k in metrics and metrics[k] is not None:
+                row[k] = float(metrics[k])
+    except Exception as exc:  # noqa: BLE001 - a failing analysis fails this run only
+        if row["status"] == "ok":
+            row["status"] = "failed"
+        row["error"] = "; ".join(filter(None, [row["error"], f"path analysis: {_one_line(exc)}"]))
 
 
 def plan_run(spec: RunSpec, run_dir: Path, resume: bool) -> tuple[str, dict[str, Any] | None]:
@@ -190,23 +196,32 @@ def run_study(study: Study, out: str | Path, *, executor: str = "local", workers
         return _run_in(study, folder, ex, resume, progress)
 
 
-def _run_in(study: Study, out: Path, ex, resume: bool,
-            progress: Callable[[str], None] | None) -> dict[str, dict[str, Any]]:
+def _plan(runs: dict[str, RunSpec], out: Path,
+          resume: bool) -> tuple[dict[str, dict[str, Any]], list[tuple[RunSpec, str]]]:
+    """The rows known so far and the (run, mode) still to do: ``run``, ``restart`` (an interrupted run with a
+    checkpoint of the same case continues from it instead of step 0) or ``analyse``."""
     from ..case.restart import has_checkpoint
-    from ..report.outputs import write_outputs
-    from ..report.tables import write_progress
 
-    say = progress or (lambda msg: None)
-    runs = {s.run_id: s for s in study.runs}
     rows: dict[str, dict[str, Any]] = {}
     todo: list[tuple[RunSpec, str]] = []
     for rid, spec in runs.items():
         mode, row = plan_run(spec, out / "runs" / rid, resume)
         if mode == "run" and resume and has_checkpoint(out / "runs" / rid, spec.config_hash):
-            mode = "restart"  # an interrupted run continues from its checkpoint instead of step 0
+            mode = "restart"
         rows[rid] = row if row is not None else spec.base_row()
         if mode != "skip":
             todo.append((spec, mode))
+    return rows, todo
+
+
+def _run_in(study: Study, out: Path, ex, resume: bool,
+            progress: Callable[[str], None] | None) -> dict[str, dict[str, Any]]:
+    from ..report.outputs import write_outputs
+    from ..report.tables import write_progress
+
+    say = progress or (lambda msg: None)
+    runs = {s.run_id: s for s in study.runs}
+    rows, todo = _plan(runs, out, resume)
     if resume:
         say(f"resume: {len(runs) - len(todo)} of {len(runs)} runs up to date, {len(todo)} to run")
     if not todo:
