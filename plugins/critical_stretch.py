@@ -1,9 +1,11 @@
 """Critical-stretch criterion: a bond breaks when its stretch s = e/|xi| exceeds s0 (paper eq. 6).
 
-s0 is given, or derived from G0 with the 2D state-based LPS formula of Madenci & Oterkus (2014),
-s0 = sqrt(G0 / [(6 mu/pi + 16 (K2 - 2 mu)/(9 pi^2)) delta]) with K2 the 2D bulk modulus
-(``formula: lps``, the default, matching pdfail's LPS material), or the bond-based
-s0 = sqrt(4 pi G0 / (9 E delta)) (plane stress; ``formula: bond_based``). REFERENCE §5.
+s0 is given, or derived from G0 so that breaking every bond across a unit crack area dissipates G0:
+``formula: lps`` (the default) for pdfail's LPS material and the run's influence function,
+s0 = sqrt(G0 / ([c1 mu + c2 (K2 - 2 mu)] delta)) (:func:`pdfail.model.materials.critical_stretch_lps`);
+``madenci_oterkus``, the formula of Madenci & Oterkus (2014) derived for omega = delta/|xi| (c1 = 6/pi,
+c2 = 16/(9 pi^2)); or the bond-based s0 = sqrt(4 pi G0 / (9 E delta)) (plane stress; ``bond_based``).
+REFERENCE §5; tests/physics/test_fracture_energy.py measures the dissipation of a running crack.
 """
 from __future__ import annotations
 
@@ -14,15 +16,20 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
-from pdfail.model.materials import critical_stretch_bond_based, critical_stretch_lps
+from pdfail.model.materials import (
+    critical_stretch_bond_based,
+    critical_stretch_lps,
+    critical_stretch_madenci_oterkus,
+)
 
 
 class CriticalStretchParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     s0: PositiveFinite | None = Field(None, description="critical stretch, dimensionless (default: from G0)")
     G0: PositiveFinite | None = Field(None, description="fracture energy giving s0, J/m^2 (default: material.G0)")
-    formula: Literal["lps", "bond_based"] = Field("lps", description="s0 from G0: the LPS (state-based) or the "
-                                                                     "bond-based formula")
+    formula: Literal["lps", "madenci_oterkus", "bond_based"] = Field(
+        "lps", description="s0 from G0: lps (pdfail's LPS energy with the run's influence function), "
+                           "madenci_oterkus (their 2D state-based formula, for omega = delta/|xi|) or bond_based")
     tension_only: Flag = Field(True, description="break only stretched bonds (false: |s| > s0)")
 
 
@@ -77,7 +84,9 @@ class CriticalStretch(FailureCriterion):
                 raise PdfailError("criterion 'critical_stretch': give params.s0, params.G0 or material.G0")
             mat = context.material
             if p.formula == "lps":
-                self.s0 = critical_stretch_lps(mat.E, mat.nu, G0, context.horizon, mat.plane)
+                self.s0 = critical_stretch_lps(mat.E, mat.nu, G0, context.horizon, mat.plane, context.influence)
+            elif p.formula == "madenci_oterkus":
+                self.s0 = critical_stretch_madenci_oterkus(mat.E, mat.nu, G0, context.horizon, mat.plane)
             else:
                 self.s0 = critical_stretch_bond_based(mat.E, G0, context.horizon, mat.plane)
         self._mask = np.zeros(context.n_bonds, bool)

@@ -108,10 +108,44 @@ def critical_stretch_bond_based(E: float, G0: float, horizon: float, plane: str 
     return math.sqrt(5.0 * math.pi * G0 / (12.0 * E * horizon))
 
 
-def critical_stretch_lps(E: float, nu: float, G0: float, horizon: float, plane: str = "stress") -> float:
-    """State-based 2D critical stretch (Madenci & Oterkus 2014, eq. 6.102 form):
+#: Crack-crossing constants (c1, c2) of :func:`critical_stretch_lps` per influence function: G0 = s0^2 delta
+#: [c1 mu + c2 (K2 - 2 mu)]. c1 = 32/(5 pi) (omega = 1) and 6/pi (omega = delta/|xi|) in closed form; c2 by
+#: quadrature of the five-fold rigid-split integral (docs/validation.md, "Critical stretch from G0"), to 4 digits
+#: (tests/physics/test_fracture_energy.py recomputes both).
+LPS_CRACK_CONSTANTS = {"one": (32.0 / (5.0 * math.pi), 0.2342), "inverse_length": (6.0 / math.pi, 0.2076)}
+
+
+def critical_stretch_lps(E: float, nu: float, G0: float, horizon: float, plane: str = "stress",
+                         influence: str = "one") -> float:
+    """State-based 2D critical stretch for pdfail's LPS material with influence function ``influence``:
+
+    s0 = sqrt(G0 / ([c1 mu + c2 (K2 - 2 mu)] delta)), (c1, c2) = :data:`LPS_CRACK_CONSTANTS` [influence].
+
+    Derivation (this project's; the continuum limit of the discrete model). Split a body along a line by a
+    rigid opening d of its two halves; a crossing bond (length |xi|, vertical span v) has e = d v/|xi| and
+    breaks at d_c = s0 |xi|^2 / v. The energy dissipated per crack area is the work of the pair force
+    T = t_ij + t_ji = (omega/m)[(A - B/3)(theta_i + theta_j)|xi| + 2 B e] up to d_c, summed over the
+    crossing pairs (the sum of pair works is the change of the LPS strain energy, REFERENCE §2). The 2 B e
+    part gives 8 mu s0^2 (2/m) int omega |xi|^4 d|xi| per unit area -> c1 mu s0^2 delta; with theta = 2 f Theta
+    and (A - B/3) 2 f = 4 (K2 - 2 mu) in both planes, the dilatation part is (K2 - 2 mu) s0^2 delta times a
+    geometric integral over the bonds still intact at each opening (bonds break in order of d_c): c2. With
+    omega = delta/|xi| and nu = 1/3 in plane stress this is the bond-based s0 = sqrt(4 pi G0/(9 E delta)).
+    Madenci & Oterkus (2014) have c1 = 6/pi, c2 = 16/(9 pi^2) (:func:`critical_stretch_madenci_oterkus`),
+    derived for omega = delta/|xi|; with omega = 1 that formula makes a split dissipate 6-9 % more than G0.
+    """
+    if influence not in LPS_CRACK_CONSTANTS:
+        raise ValueError(f"influence must be one of {tuple(LPS_CRACK_CONSTANTS)}, not {influence!r}")
+    c1, c2 = LPS_CRACK_CONSTANTS[influence]
+    mu = shear_modulus(E, nu)
+    K2 = bulk_modulus_2d(E, nu, plane)
+    return math.sqrt(G0 / ((c1 * mu + c2 * (K2 - 2.0 * mu)) * horizon))
+
+
+def critical_stretch_madenci_oterkus(E: float, nu: float, G0: float, horizon: float, plane: str = "stress") -> float:
+    """The 2D state-based critical stretch of Madenci & Oterkus (2014, eq. 6.102 form), for omega = delta/|xi|:
 
     s0 = sqrt(G0 / [(6 mu/pi + 16 (K2 - 2 mu) / (9 pi^2)) delta]) with K2 the 2D bulk modulus.
+    pdfail's default before :func:`critical_stretch_lps` took the influence function into account.
     """
     mu = shear_modulus(E, nu)
     K2 = bulk_modulus_2d(E, nu, plane)

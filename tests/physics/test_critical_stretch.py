@@ -44,13 +44,17 @@ def test_compression_breaks_only_without_tension_only():
     assert both.apply_criterion() > 0
 
 
-def test_s0_from_G0_uses_the_lps_formula():
-    from pdfail.model.materials import critical_stretch_lps
+def test_s0_from_G0_uses_the_lps_formula_of_the_runs_influence_function():
+    from pdfail.model.materials import critical_stretch_lps, critical_stretch_madenci_oterkus
 
-    model = plate(10, 10)
-    sim = simulation(model, CriticalStretch({}))
-    mat, d = model.material, model.disc
-    assert sim.criterion.s0 == critical_stretch_lps(mat.E, mat.nu, mat.G0, d.horizon, mat.plane)
+    for influence in ("one", "inverse_length"):
+        model = plate(10, 10, influence=influence)
+        sim = simulation(model, CriticalStretch({}))
+        mat, d = model.material, model.disc
+        assert sim.criterion.s0 == critical_stretch_lps(mat.E, mat.nu, mat.G0, d.horizon, mat.plane, influence)
+    old = simulation(model, CriticalStretch({"formula": "madenci_oterkus"}))
+    assert old.criterion.s0 == critical_stretch_madenci_oterkus(mat.E, mat.nu, mat.G0, d.horizon, mat.plane)
+    assert old.criterion.s0 != sim.criterion.s0
 
 
 def test_bonds_of_no_fail_nodes_never_break():

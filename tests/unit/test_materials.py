@@ -24,10 +24,14 @@ def test_two_bulk_moduli_are_kept_apart():
 
 
 def test_state_based_critical_stretch_reduces_to_bond_based_at_nu_one_third():
-    """In plane stress LPS with nu = 1/3 is the bond-based model; Madenci's formula must then give
-    s0 = sqrt(4 pi G0/(9 E delta)). This holds only if K there is the 2D bulk modulus (REFERENCE §5)."""
+    """In plane stress LPS with nu = 1/3 and omega = delta/|xi| is the bond-based model; Madenci's formula and
+    pdfail's must then give s0 = sqrt(4 pi G0/(9 E delta)). This holds only if K there is the 2D bulk modulus
+    (REFERENCE §5)."""
     E, G0, delta = 72e9, 3.8, 1e-3
-    assert M.critical_stretch_lps(E, 1 / 3, G0, delta) == pytest.approx(M.critical_stretch_bond_based(E, G0, delta), rel=1e-12)
+    bond_based = M.critical_stretch_bond_based(E, G0, delta)
+    assert M.critical_stretch_madenci_oterkus(E, 1 / 3, G0, delta) == pytest.approx(bond_based, rel=1e-12)
+    assert M.critical_stretch_lps(E, 1 / 3, G0, delta, influence="inverse_length") == pytest.approx(bond_based,
+                                                                                                    rel=1e-12)
     mu, kappa = M.shear_modulus(E, 1 / 3), M.bulk_modulus_3d(E, 1 / 3)
     with_3d_kappa = math.sqrt(G0 / ((6 * mu / math.pi + 16 * (kappa - 2 * mu) / (9 * math.pi**2)) * delta))
     assert abs(with_3d_kappa / M.critical_stretch_bond_based(E, G0, delta) - 1) > 0.02  # 3 % off
