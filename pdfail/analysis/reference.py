@@ -59,6 +59,7 @@ class ReferencePath:
     points_mm: np.ndarray  # (k, 2)
     kink_angle_deg: float | None = None
     name: str = ""
+    estimate: bool = False  # an estimate, not a published value: labelled "(estimate)" in tables and figures
 
     @property
     def start_mm(self) -> np.ndarray:
@@ -69,12 +70,13 @@ class ReferencePath:
         return float(np.hypot(*np.diff(self.points_mm, axis=0).T).sum())
 
 
-def theory_reference(start_mm, angle_deg: float, length_mm: float, source: str, name: str = "theory") -> ReferencePath:
+def theory_reference(start_mm, angle_deg: float, length_mm: float, source: str, name: str = "theory",
+                     estimate: bool = False) -> ReferencePath:
     """A straight theory line from ``start_mm`` at ``angle_deg`` (CCW from +x) of ``length_mm``."""
     a = math.radians(float(angle_deg))
     s = np.asarray(start_mm, float)
     pts = np.vstack([s, s + float(length_mm) * np.array([math.cos(a), math.sin(a)])])
-    return ReferencePath("theory", source, pts, float(angle_deg), name)
+    return ReferencePath("theory", source, pts, float(angle_deg), name, bool(estimate))
 
 
 def _read_table(csv: Path, separator: str, skip_rows: int, *, file: str) -> pd.DataFrame:
@@ -135,13 +137,13 @@ def parse_reference(data, *, file: str, base: Path) -> ReferencePath:
     name = cfg.name or Path(file).stem
     if cfg.csv is None:
         assert cfg.start_mm is not None and cfg.angle_deg is not None and cfg.length_mm is not None  # checked
-        return theory_reference(cfg.start_mm, cfg.angle_deg, cfg.length_mm, cfg.source, name)
+        return theory_reference(cfg.start_mm, cfg.angle_deg, cfg.length_mm, cfg.source, name, cfg.estimate)
     csv = Path(cfg.csv) if Path(cfg.csv).is_absolute() else (base / cfg.csv).resolve()
     pts = read_points(csv, cfg.columns, file=file, separator=cfg.separator, skip_rows=cfg.skip_rows,
                       origin_row=cfg.origin_row)
     tr = cfg.transform
     pts = apply_transform(pts, tr.scale, tr.rotation_deg, tr.offset) * UNITS_MM[cfg.units]
-    return ReferencePath(cfg.kind, cfg.source, pts, cfg.kink_angle_deg, name)
+    return ReferencePath(cfg.kind, cfg.source, pts, cfg.kink_angle_deg, name, cfg.estimate)
 
 
 def check_extent(ref: ReferencePath, outline, *, fraction: float = MIN_SPAN_FRACTION, file: str | None = None) -> None:

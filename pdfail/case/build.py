@@ -6,6 +6,7 @@ before discretising (pdfail.case.limits).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,16 @@ from ..solver.simulation import Simulation
 from .limits import check_dt, check_memory, check_time_scale
 
 COMPONENTS = {"x": (0,), "y": (1,), "both": (0, 1)}
+
+
+def component_values(cfg, value: float) -> list[tuple[int, float]]:
+    """(component, value) pairs of a motion, load or initial velocity: ``value`` on each named component, or
+    (value cos, value sin) of ``direction_deg`` on x and y."""
+    direction = getattr(cfg, "direction_deg", None)
+    if direction is None:
+        return [(comp, value) for comp in COMPONENTS[cfg.component]]
+    a = math.radians(direction)
+    return [(0, value * math.cos(a)), (1, value * math.sin(a))]
 
 
 def time_function(cfg) -> TimeFunction:
@@ -108,8 +119,8 @@ def _loading(cfg: CaseCfg, disc: Discretization, nodes: _NodeSets) -> Loading:
     for i, bc in enumerate(cfg.boundary_conditions):
         idx = nodes(f"boundary_conditions.{i}.set", bc.set)
         if bc.type in ("velocity", "displacement"):
-            for comp in COMPONENTS[bc.component]:
-                constraints.append(Constraint(idx, comp, bc.type, bc.value, time_function(bc.function)))
+            for comp, value in component_values(bc, bc.value):
+                constraints.append(Constraint(idx, comp, bc.type, value, time_function(bc.function)))
         elif bc.type == "fixed":
             constraints += [Constraint(idx, 0, "displacement", 0.0), Constraint(idx, 1, "displacement", 0.0)]
         else:  # roller
@@ -118,8 +129,8 @@ def _loading(cfg: CaseCfg, disc: Discretization, nodes: _NodeSets) -> Loading:
     for i, ld in enumerate(cfg.loads):
         idx = nodes(f"loads.{i}.set", ld.set)
         value = ld.value if ld.type == "body_force" else traction_to_body_force(ld.value, disc.dx, ld.layers)
-        for comp in COMPONENTS[ld.component]:
-            loads.append(NodalLoad(idx, comp, value, time_function(ld.function)))
+        for comp, v in component_values(ld, value):
+            loads.append(NodalLoad(idx, comp, v, time_function(ld.function)))
     return Loading(disc.n_nodes, constraints, loads)
 
 
@@ -127,8 +138,8 @@ def _initial_velocity(cfg: CaseCfg, n: int, nodes: _NodeSets) -> tuple[np.ndarra
     vx, vy = np.zeros(n), np.zeros(n)
     for i, ic in enumerate(cfg.initial_conditions):
         idx = nodes(f"initial_conditions.{i}.set", ic.set)
-        for comp in COMPONENTS[ic.component]:
-            (vx, vy)[comp][idx] = ic.value
+        for comp, value in component_values(ic, ic.value):
+            (vx, vy)[comp][idx] = value
     return vx, vy
 
 

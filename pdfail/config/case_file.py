@@ -215,12 +215,23 @@ class TimeFunctionCfg(Strict):
 Component = Literal["x", "y", "both"]
 
 
+def _check_direction(cfg):
+    if cfg.direction_deg is not None and cfg.component != "both":
+        raise ValueError("direction_deg needs component: both (it sets value cos, value sin on x and y)")
+    return cfg
+
+
 class TimedSetCfg(Strict):
     """A value on one component of a node set, scaled by a time function (base of prescribed motions and loads)."""
 
     set: str = Field(description="name of a node set (node_sets)")
     component: Component = Field(description="x, y or both")
+    direction_deg: Finite | None = Field(None, description="with component both: the vector value (cos, sin) of "
+                                                           "this direction, degrees counter-clockwise from +x "
+                                                           "(default: value on each component)")
     function: TimeFunctionCfg = Field(TimeFunctionCfg(), description="time function f(t) (default: constant 1)")
+
+    _direction = model_validator(mode="after")(_check_direction)
 
 
 class MotionBC(TimedSetCfg):
@@ -273,6 +284,10 @@ class InitialVelocityCfg(Strict):
     set: str = Field(description="name of a node set (node_sets)")
     component: Component = Field(description="x, y or both")
     value: Finite = Field(description="initial velocity, m/s")
+    direction_deg: Finite | None = Field(None, description="with component both: the velocity value (cos, sin) of "
+                                                           "this direction, degrees counter-clockwise from +x")
+
+    _direction = model_validator(mode="after")(_check_direction)
 
 
 # ---------------------------------------------------------------- run control

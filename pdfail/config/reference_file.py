@@ -10,7 +10,7 @@ from pydantic import Field, field_validator
 
 from ..errors import ConfigError
 from .files import Strict
-from .types import Finite, NonNegativeCount, PositiveFinite, Vec2
+from .types import Finite, Flag, NonNegativeCount, PositiveFinite, Vec2
 
 KINDS = ("experiment", "theory", "simulation")
 #: Millimetres per unit of a reference CSV.
@@ -36,6 +36,8 @@ class ReferenceCfg(Strict):
     kind: Literal["experiment", "theory", "simulation"] = Field(
         description="what the path is: a measured crack, a theory prediction, or another simulation")
     source: str = Field(min_length=1, description="citation: who measured or predicted it, and where published")
+    estimate: Flag = Field(False, description="true: an estimate, not a published value; tables and figures label "
+                                              "the reference '(estimate)'")
     csv: str | None = Field(None, description="CSV file of the points, relative to this file's folder")
     units: Literal["m", "mm"] = Field("mm", description="length unit of the CSV points and of transform.offset")
     columns: tuple[str, str] | None = Field(None, description="names of the x and y columns (default: the first "

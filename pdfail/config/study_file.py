@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
 from .files import Strict
 from .types import Finite, Flag, PositiveCount, PositiveFinite, Vec2
@@ -25,6 +25,7 @@ class TheoryRefCfg(Strict):
     angle_deg: Finite = Field(description="direction, degrees counter-clockwise from +x in the case frame")
     length_mm: PositiveFinite = Field(description="length of the line, mm (the simulated path is compared over it)")
     source: str = Field(min_length=1, description="where the angle comes from (citation)")
+    estimate: Flag = Field(False, description="true: an estimate, not a published value (labelled '(estimate)')")
 
 
 class TimeOverride(Strict):
@@ -125,7 +126,24 @@ class ExplicitSweep(Strict):
     points: list[ResolutionPoint] = Field(min_length=1, description="the (horizon, m) pairs")
 
 
-SweepCfg = Annotated[DeltaSweep | MSweep | ExplicitSweep, Field(discriminator="type")]
+class RotationSweep(Strict):
+    """The specimen turned inside the lattice: every case of the sweep is run at each angle (docs/formats.md)."""
+
+    type: Literal["rotation"] = Field(description="sweep kind")
+    angles_deg: list[Finite] = Field(min_length=1, description="rotations of the specimen, degrees counter-clockwise "
+                                                               "(0 = the case as written)")
+    center: Vec2 | None = Field(None, description="centre of rotation [x, y], m (default: the centre of the "
+                                                  "body's bounding box)")
+
+    @field_validator("angles_deg")
+    @classmethod
+    def _distinct(cls, v: list[float]) -> list[float]:
+        if len({round(a % 360.0, 9) for a in v}) != len(v):
+            raise ValueError("repeats an angle (modulo 360)")
+        return v
+
+
+SweepCfg = Annotated[DeltaSweep | MSweep | ExplicitSweep | RotationSweep, Field(discriminator="type")]
 CaseEntry.model_rebuild()
 
 

@@ -13,7 +13,7 @@ import pandas as pd
 
 from ..io.files import read_json, write_bytes
 from ..io.results import NodeGrid, node_grid, read_result
-from ..study.expand import Study
+from ..study.expand import Study, reference_label
 
 COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive")
 
@@ -65,7 +65,8 @@ def _draw_reference(ax, ref) -> None:
     if ref is None or getattr(ref, "points_mm", None) is None or len(ref.points_mm) == 0:
         return
     p = np.asarray(ref.points_mm, float)
-    ax.plot(p[:, 0], p[:, 1], "k--", lw=1.8, label=f"reference ({ref.kind}: {getattr(ref, 'source', '')}"[:44] + ")")
+    label = f"reference ({reference_label(ref)}: {getattr(ref, 'source', '')}"[:44] + ")"
+    ax.plot(p[:, 0], p[:, 1], "k--", lw=1.8, label=label)
 
 
 def plot_overlay(study: Study, case: str, pts: pd.DataFrame, out: Path) -> Path:

@@ -8,8 +8,8 @@ from typing import Any
 
 import pandas as pd
 
-from ..study.expand import Study
-from .tables import COMPARE_METRICS
+from ..study.expand import Study, reference_label
+from .tables import COMPARE_METRICS, lattice_band_frame
 
 
 def _fmt(v: Any) -> str:
@@ -24,6 +24,20 @@ def _md_table(header: list[str], rows: list[list[Any]]) -> str:
     return "\n".join(lines)
 
 
+
+
+def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:
+    """The lattice band (rotation sweep): kink angle in the specimen's frame per rotation, and spreads."""
+    band = lattice_band_frame(study, df)
+    if not len(band):
+        return []
+    head = ["specimen", "criterion", "delta (mm)", "m", "rotations (deg)", "kink, specimen frame (deg)",
+            "kink spread (deg)", "mean deviation min-max (mm)"]
+    rows = [[r["specimen"], r["criterion"], f"{r['horizon_mm']:g}", f"{r['m']:g}", r["rotations_deg"],
+             r["kink_specimen_deg:values"], f"{r['kink_specimen_deg:spread']:.1f}",
+             f"{r['mean_deviation_mm:min']:.2f}-{r['mean_deviation_mm:max']:.2f}"] for r in band.to_dict("records")]
+    return ["## Lattice band", "", "The specimen turned inside the lattice ([lattice_band.csv](lattice_band.csv)); "
+            "a criterion whose crack follows the lattice has a wide band.", "", _md_table(head, rows), ""]
 
 
 def render_report(study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict[str, list[Path]],
@@ -42,13 +56,14 @@ def render_report(study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict
         ref = sc.reference
         lines += [f"## {case}", "", sc.cfg.description, "",
                   f"Compared at delta = {rec['horizon_mm']:g} mm, m = {rec['m']:g}. Reference: "
-                  + (f"{ref.kind} ({getattr(ref, 'source', '')})" if ref is not None else "none") + ".", ""]
+                  + (f"{reference_label(ref)} ({getattr(ref, 'source', '')})" if ref is not None else "none") + ".", ""]
         table = [[f"**{lab}** (best)" if lab == rec["best_criterion"] else lab,
                   *[rec[f"{lab}:{m}"] for m in COMPARE_METRICS]] for lab in study.labels]
         lines += [_md_table(["criterion", *COMPARE_METRICS], table), ""]
         for p in figs.get(case, []):
             rel = p.relative_to(out).as_posix()
             lines += [f"![{p.stem}]({rel})", ""]
+    lines += _band_lines(study, df)
     failed = df[df["status"].isin(["failed", "unstable"])]
     if len(failed):
         lines += ["## Failed and unstable runs", ""]

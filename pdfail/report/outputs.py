@@ -16,7 +16,7 @@ from ..io.files import write_text
 from ..study.expand import Study
 from .figures import plot_convergence, plot_damage, plot_overlay
 from .markdown import render_report
-from .tables import comparison_frame, comparison_rows, write_summary
+from .tables import comparison_frame, comparison_rows, lattice_band_frame, write_summary
 
 
 def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
@@ -24,6 +24,9 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
     df = write_summary(study, out, rows)
     comp = comparison_frame(study, df)
     write_text(out / "comparison.csv", comp.to_csv(index=False))
+    band = lattice_band_frame(study, df)
+    if len(band):
+        write_text(out / "lattice_band.csv", band.to_csv(index=False))
     oc = study.cfg.outputs
     figs: dict[str, list[Path]] = {c: [] for c in study.cases}
     warnings: list[str] = []

@@ -7,6 +7,7 @@ from typing import Any
 
 import pandas as pd
 
+from ..analysis.metrics import wrap180
 from ..io.files import write_text
 from ..study.expand import SUMMARY_COLUMNS, Study
 
@@ -70,5 +71,34 @@ def comparison_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
             r = pts[pts["label"] == label]
             for metric in COMPARE_METRICS:
                 rec[f"{label}:{metric}"] = r[metric].iloc[0] if len(r) else ("missing" if metric == "status" else math.nan)
+        out.append(rec)
+    return pd.DataFrame(out)
+
+
+#: Metrics of the lattice band: spread over the rotations of a specimen (kink angle in the specimen's frame).
+BAND_METRICS = ("mean_deviation_mm", "hausdorff_mm", "kink_specimen_deg", "kink_angle_error_deg", "path_length_ratio",
+                "crack_length_mm", "initiation_time_s")
+
+
+def lattice_band_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
+    """Per rotated specimen, criterion and (delta, m): min, max and spread (max - min) over the rotations of
+    each of :data:`BAND_METRICS`, from the ok runs; the kink angle in the specimen's frame is the run's kink
+    minus the rotation, wrapped into (-180, 180]. Empty when the study has no rotation sweep."""
+    spec = {label: sc.specimen for label, sc in study.cases.items() if sc.specimen}
+    if not spec or not len(df):
+        return pd.DataFrame()
+    d = df[df["case"].isin(list(spec)) & (df["status"] == "ok")].copy()
+    d["specimen"] = d["case"].map(spec)
+    kink = pd.to_numeric(d["kink_angle_deg"], errors="coerce") - pd.to_numeric(d["rotation_deg"], errors="coerce")
+    d["kink_specimen_deg"] = [wrap180(k) for k in kink]
+    out = []
+    for (specimen, label, h, m), g in d.groupby(["specimen", "label", "horizon_mm", "m"], sort=False):
+        rec: dict[str, Any] = {"specimen": specimen, "criterion": label, "horizon_mm": h, "m": m,
+                               "rotations_deg": " ".join(f"{a:g}" for a in g["rotation_deg"]), "runs": len(g)}
+        for metric in BAND_METRICS:
+            v = pd.to_numeric(g[metric], errors="coerce")
+            lo, hi = v.min(), v.max()
+            rec.update({f"{metric}:min": lo, f"{metric}:max": hi, f"{metric}:spread": hi - lo})
+        rec["kink_specimen_deg:values"] = " ".join(f"{k:.1f}" for k in g["kink_specimen_deg"])
         out.append(rec)
     return pd.DataFrame(out)

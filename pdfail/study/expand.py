@@ -26,9 +26,9 @@ from ..io.provenance import config_hash
 
 #: Columns of summary.csv, in order.
 SUMMARY_COLUMNS = (
-    "study", "run_id", "case", "criterion", "label", "sweep", "horizon_mm", "m", "dx_mm", "nodes", "bonds",
-    "steps", "wall_s", "status", "error", "reference_kind", "mean_deviation_mm", "hausdorff_mm", "kink_angle_deg",
-    "reference_kink_angle_deg", "kink_angle_error_deg", "path_length_ratio", "initiation_time_s",
+    "study", "run_id", "case", "criterion", "label", "sweep", "rotation_deg", "horizon_mm", "m", "dx_mm", "nodes",
+    "bonds", "steps", "wall_s", "status", "error", "reference_kind", "mean_deviation_mm", "hausdorff_mm",
+    "kink_angle_deg", "reference_kink_angle_deg", "kink_angle_error_deg", "path_length_ratio", "initiation_time_s",
     "max_tip_speed_over_cR", "crack_length_mm", "config_hash",
 )
 METRIC_KEYS = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("mean_deviation_mm"):SUMMARY_COLUMNS.index("config_hash")]
@@ -52,16 +52,27 @@ class RunSpec:
     reference: Any
     threshold: float
     analysis_hash: str
+    rotation_deg: float = 0.0  # the specimen's turn inside the lattice (rotation sweep)
 
     def base_row(self) -> dict[str, Any]:
         row: dict[str, Any] = dict.fromkeys(SUMMARY_COLUMNS, "")
         row.update(study=self.study, run_id=self.run_id, case=self.case, criterion=self.criterion,
-                   label=self.label, sweep=self.sweep, horizon_mm=self.horizon * 1e3, m=self.m,
+                   label=self.label, sweep=self.sweep, rotation_deg=self.rotation_deg, horizon_mm=self.horizon * 1e3,
+                   m=self.m,
                    dx_mm=self.dx * 1e3, status="pending", config_hash=self.config_hash)
         for k in METRIC_KEYS:
             row[k] = math.nan
-        row["reference_kind"] = getattr(self.reference, "kind", "none") if self.reference is not None else "none"
+        row["reference_kind"] = reference_label(self.reference)
         return row
+
+
+def reference_label(reference: Any) -> str:
+    """The reference's kind as tables print it: ``theory``, ``experiment`` ..., ``theory (estimate)`` for a
+    reference marked ``estimate``, ``none`` without one."""
+    if reference is None:
+        return "none"
+    kind = str(getattr(reference, "kind", "none"))
+    return f"{kind} (estimate)" if getattr(reference, "estimate", False) else kind
 
 
 @dataclass
@@ -71,6 +82,8 @@ class StudyCase:
     file: str | None
     reference: Any
     base: tuple[float, float]
+    specimen: str = ""  # the case label before a rotation sweep ("" = not rotated: the label itself)
+    rotation_deg: float = 0.0
 
 
 @dataclass
@@ -158,7 +171,7 @@ def _reference(entry: CaseEntry, cfg: CaseCfg, cfile: str | None, study_dir: Pat
     if ref is False:
         return None
     if isinstance(ref, TheoryRefCfg):
-        return theory_reference(ref.start_mm, ref.angle_deg, ref.length_mm, ref.source)
+        return theory_reference(ref.start_mm, ref.angle_deg, ref.length_mm, ref.source, estimate=ref.estimate)
     if isinstance(ref, str):
         path = study_dir / ref
         if not path.is_file():
@@ -213,7 +226,7 @@ def _analysis_hash(reference: Any, threshold: float) -> str:
     ref = None
     if reference is not None:
         pts = getattr(reference, "points_mm", None)
-        ref = {"kind": getattr(reference, "kind", None), "kink": getattr(reference, "kink_angle_deg", None),
+        ref = {"kind": reference_label(reference), "kink": getattr(reference, "kink_angle_deg", None),
                "points": None if pts is None else [[float(a) for a in p] for p in pts]}
     return config_hash({"threshold": threshold, "reference": ref, "analysis_version": ANALYSIS_VERSION})
 
@@ -269,8 +282,36 @@ def _case_runs(study: StudyCfg, sc: StudyCase, i: int, sweeps: list, crits, regi
             resolved = rcfg.model_dump(mode="json")
             runs.append(RunSpec(run_id(sc.label, clabel, h, m), study.name, sc.label, ce.name, clabel, tag, h, m,
                                 rcfg.discretization.spacing, resolved, sc.file, config_hash(resolved),
-                                sc.reference, study.outputs.threshold, ahash))
+                                sc.reference, study.outputs.threshold, ahash, sc.rotation_deg))
     return runs
+
+
+def _rotations(sc: StudyCase, sweeps: list, file: str, where: str) -> list[StudyCase]:
+    """The case at every angle of its rotation sweep (itself when it has none), labelled ``<label>_r<angle>``."""
+    from ..analysis.paths import body_outline
+    from ..case.rotate import rotate_case, rotate_reference
+
+    rot = [k for k, s in enumerate(sweeps) if s.type == "rotation"]
+    if not rot:
+        return [sc]
+    if len(rot) > 1:
+        raise ConfigError("give at most one rotation sweep per case", file=file, field=f"{where}.{rot[1]}")
+    sweep = sweeps[rot[0]]
+    if sweep.center is not None:
+        center = tuple(sweep.center)
+    else:
+        x0, y0, x1, y1 = body_outline(sc.cfg).bounds
+        center = (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+    out = []
+    for a in sweep.angles_deg:
+        try:
+            cfg = rotate_case(sc.cfg, a, center, file=sc.file)
+        except ConfigError as exc:
+            raise ConfigError(f"{exc} (rotation {a:g} deg)", file=file, field=f"{where}.{rot[0]}") from None
+        label = sc.label if a == 0 else f"{sc.label}_r{a:g}"
+        out.append(StudyCase(label, cfg, sc.file, rotate_reference(sc.reference, a, center), sc.base, sc.label,
+                             float(a)))
+    return out
 
 
 def load_study(path: str | Path) -> Study:
@@ -294,18 +335,21 @@ def load_study(path: str | Path) -> Study:
         if not re.match(LABEL_PATTERN, label):
             raise ConfigError(f"case name {label!r} cannot name a folder: give a label", file=file,
                               field=f"cases.{i}.label")
-        if label in cases:
-            raise ConfigError(f"duplicate case {label!r}: give each entry its own label", file=file,
-                              field=f"cases.{i}")
         reference = _reference(entry, ccfg, cfile, study_dir, file, i)
-        sc = cases[label] = StudyCase(label, ccfg, cfile, reference,
-                                      (ccfg.discretization.horizon, ccfg.discretization.m_ratio))
         sweeps = entry.sweeps if entry.sweeps is not None else cfg.sweeps
-        for spec in _case_runs(cfg, sc, i, sweeps, crits, registry, file):
-            if any(r.run_id == spec.run_id for r in runs):
-                raise ConfigError(f"two runs share the id {spec.run_id!r}: resolutions differ beyond 6 digits",
-                                  file=file, field=f"cases.{i}")
-            runs.append(spec)
+        where = f"cases.{i}.sweeps" if entry.sweeps is not None else "sweeps"
+        base = StudyCase(label, ccfg, cfile, reference, (ccfg.discretization.horizon, ccfg.discretization.m_ratio))
+        for sc in _rotations(base, sweeps, file, where):
+            if sc.label in cases:
+                raise ConfigError(f"duplicate case {sc.label!r}: give each entry its own label", file=file,
+                                  field=f"cases.{i}")
+            cases[sc.label] = sc
+            resolution = [s for s in sweeps if s.type != "rotation"]
+            for spec in _case_runs(cfg, sc, i, resolution, crits, registry, file):
+                if any(r.run_id == spec.run_id for r in runs):
+                    raise ConfigError(f"two runs share the id {spec.run_id!r}: resolutions differ beyond 6 digits",
+                                      file=file, field=f"cases.{i}")
+                runs.append(spec)
     if not runs:
         raise ConfigError("the study expands to zero runs (no case, no criterion, or no resolution)", file=file)
     return Study(cfg, path, cases, [label for _, label in crits], runs)
