@@ -12,8 +12,12 @@ is branch 0 (pdfail.analysis.paths: the route from the tip longest off the bridg
   between s0 and s1 from the tip, oriented away from it: the reference over [KINK_SKIP_MM, KINK_LENGTH_MM]
   (independent of dx); the simulation's main branch over [max(KINK_SKIP_MM, 2 dx), max(KINK_LENGTH_MM,
   s0 + KINK_MIN_DX dx)] (the first 2 dx bend around the excluded pre-crack nodes; on grids coarser than
-  1 mm the window keeps 6 dx). A path shorter than s0 is fitted over its whole length. A reference with
-  ``kink_angle_deg`` (a theory line) gives that angle. The error is wrapped into (-180, 180].
+  1.25 mm the window keeps 6 dx). With the damage field (``x``, ``damage``) the simulated direction is not
+  fitted to the centre line (an 8-connected staircase) but to the growth's damage (damage minus the
+  pre-crack's): a line through the damage-weighted centroids of the grid columns and rows within
+  KINK_BAND_DX dx of it, between s0 and s1 (:func:`damage_direction`; sub-grid). A path
+  shorter than s0 is fitted over its whole length. A reference with ``kink_angle_deg`` (a theory line) gives
+  that angle. The error is wrapped into (-180, 180].
 * path-length ratio: length of the main branch / length of the reference.
 A ``theory`` reference (a kink-angle line) is compared with the first ``length_mm`` of the main branch only.
 """
@@ -32,11 +36,13 @@ from .reference import ReferencePath
 
 NAN = float("nan")
 #: Arc length (mm from the tip) where the kink-angle fit ends.
-KINK_LENGTH_MM = 8.0
+KINK_LENGTH_MM = 10.0
 #: Arc length (mm from the tip) where the kink-angle fit starts.
 KINK_SKIP_MM = 1.0
 #: Grid spacings of the pre-crack bend skipped on the simulated path, and the shortest fit window (dx).
 KINK_SKIP_DX, KINK_MIN_DX = 2.0, 6.0
+#: Half-width (dx) of the band around the main branch whose damaged nodes give the kink direction.
+KINK_BAND_DX = 5.0
 KEYS = ("mean_deviation_mm", "hausdorff_mm", "kink_angle_deg", "reference_kink_angle_deg", "kink_angle_error_deg",
         "path_length_ratio", "initiation_time_s", "max_tip_speed_over_cR", "crack_length_mm")
 
@@ -142,6 +148,58 @@ def initial_direction(line: np.ndarray, fit_length: float, skip: float = 0.0) ->
     return math.degrees(math.atan2(d[1], d[0]))
 
 
+def _axis_fit(p: np.ndarray, w: np.ndarray, tip: np.ndarray, d: np.ndarray, c: np.ndarray, s0: float, s1: float,
+              band: float, dx: float, ax: int):
+    """Weighted centroids of the grid lines of constant p[:, ax] (columns for ax = 0, rows for 1) of the nodes within
+    ``band`` of the line (c, d) between arc lengths s0 and s1 from ``tip``, and the weighted least-squares line
+    through them: (direction, point) or None with fewer than 3 lines."""
+    normal = np.array([-d[1], d[0]])
+    lo, hi = sorted([tip[ax] + s0 * d[ax], tip[ax] + s1 * d[ax]])
+    sel = (np.abs((p - c) @ normal) <= band) & (p[:, ax] >= lo - 1e-9) & (p[:, ax] <= hi + 1e-9)
+    q, ww = p[sel], w[sel]
+    if not len(q):
+        return None
+    key = np.rint((q[:, ax] - q[:, ax].min()) / dx).astype(np.int64)
+    _, inv = np.unique(key, return_inverse=True)
+    W = np.bincount(inv, ww)
+    if len(W) < 3:
+        return None
+    u, v = np.bincount(inv, ww * q[:, ax]) / W, np.bincount(inv, ww * q[:, 1 - ax]) / W
+    sw = np.sqrt(W)
+    (v0, slope), *_ = np.linalg.lstsq(np.column_stack([sw, sw * (u - u.mean())]), sw * v, rcond=None)
+    dn = np.array([1.0, slope]) if ax == 0 else np.array([slope, 1.0])
+    dn /= np.linalg.norm(dn)
+    return (dn if dn @ d >= 0 else -dn), (np.array([u.mean(), v0]) if ax == 0 else np.array([v0, u.mean()]))
+
+
+def damage_direction(line: np.ndarray, x_mm: np.ndarray, weight: np.ndarray, s0: float, s1: float, dx_mm: float,
+                     band_mm: float, iterations: int = 3) -> float:
+    """Angle (deg) of the crack from its damage: starting from the centre line's fit, the damage-weighted
+    centroid of every grid column (and row) of the nodes within ``band_mm`` of the current line between arc
+    lengths s0 and s1 from the tip, a weighted least-squares line through the centroids (columns and rows
+    weighted by cos^4 and sin^4 of the direction), repeated ``iterations`` times. Sub-grid: the centroid of a
+    damage profile sampled across its width does not snap to the nodes. NaN when too few nodes are damaged."""
+    line = np.asarray(line, float)
+    a = initial_direction(line, s1, skip=s0)
+    if not math.isfinite(a):
+        return NAN
+    tip = line[0]
+    if s0 >= min(s1, polyline_length(line)):
+        s0 = 0.0
+    keep = weight > 0
+    p, w = x_mm[keep], weight[keep]
+    d, c = np.array([math.cos(math.radians(a)), math.sin(math.radians(a))]), tip
+    for _ in range(iterations):
+        fits = [(d[ax] ** 4, f) for ax in (0, 1) if (f := _axis_fit(p, w, tip, d, c, s0, s1, band_mm, dx_mm, ax))]
+        if not fits:
+            return NAN
+        total = sum(k for k, _ in fits)
+        d = sum(k * f[0] for k, f in fits)
+        d = d / np.linalg.norm(d)
+        c = sum(k * f[1] for k, f in fits) / total
+    return math.degrees(math.atan2(d[1], d[0]))
+
+
 def kink_window(dx_mm: float | None, length_mm: float = KINK_LENGTH_MM) -> tuple[float, float]:
     """(start, end) arc length of the kink fit: the reference's (``dx_mm`` None) or a simulated path's."""
     if dx_mm is None:
@@ -224,10 +282,26 @@ def _reference_metrics(out: dict[str, Any], grp: list[np.ndarray], reference: Re
         out["path_length_ratio"] = polyline_length(grp[0]) / ref_len
 
 
+def _kink(line, s0, s1, dx_mm, x, damage, initial_damage, threshold) -> float:
+    """The simulated kink angle: from the damaged nodes when the damage field is given, else the centre line."""
+    if x is not None and damage is not None:
+        w = np.asarray(damage, float)
+        if initial_damage is not None:  # the growth's own damage: the pre-crack's cut bonds left out
+            w = np.clip(w - np.asarray(initial_damage, float), 0.0, None)
+        a = damage_direction(line, np.asarray(x, float) * 1e3, w, s0, s1, dx_mm, KINK_BAND_DX * dx_mm)
+        if math.isfinite(a):
+            return a
+    return initial_direction(line, s1, skip=s0)
+
+
 def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips_mm, dx_mm: float,
                  snap_time=None, snap_damage=None, x=None, rayleigh_speed=None, threshold: float = 0.35,
-                 kink_length_mm: float = KINK_LENGTH_MM, history: pd.DataFrame | None = None) -> dict:
-    """Path metrics (see module doc); NaN where not computable (no reference, no growth, no snapshots)."""
+                 kink_length_mm: float = KINK_LENGTH_MM, history: pd.DataFrame | None = None,
+                 damage: np.ndarray | None = None, initial_damage: np.ndarray | None = None) -> dict:
+    """Path metrics (see module doc); NaN where not computable (no reference, no growth, no snapshots).
+
+    ``x`` (m) with ``damage`` gives the sub-grid kink angle of the damaged nodes; ``initial_damage`` marks the
+    pre-crack's own damage, left out of it."""
     out: dict[str, Any] = dict.fromkeys(KEYS, NAN)
     out.update(mean_deviation_all_branches_mm=NAN, hausdorff_all_branches_mm=NAN)
     tips_mm = np.asarray(tips_mm, float).reshape(-1, 2)
@@ -245,7 +319,7 @@ def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips
     s0, s1 = kink_window(dx_mm, kink_length_mm)
     out.update(kink_fit_mm=[s0, s1], reference_kink_fit_mm=list(kink_window(None, kink_length_mm)))
     if grp:
-        out["kink_angle_deg"] = initial_direction(grp[0], s1, skip=s0)
+        out["kink_angle_deg"] = _kink(grp[0], s0, s1, dx_mm, x, damage, initial_damage, threshold)
     if reference is not None:
         _reference_metrics(out, grp, reference, dx_mm / 4.0, kink_length_mm)
     if history is None and snap_damage is not None and snap_time is not None and x is not None and len(tips_mm):

@@ -19,7 +19,7 @@ from .paths import check_threshold, crack_tips, extract_path, write_path_csv
 from .reference import ReferencePath
 
 #: Bump when path extraction or metrics change, so that ``pdfail study --resume`` redoes the analysis.
-ANALYSIS_VERSION = 4  # 4: kink fit over fixed arc lengths in mm; deviation and Hausdorff on the main branch
+ANALYSIS_VERSION = 5  # 5: kink angle from the damaged nodes (sub-grid) over 10 mm; 4: kink fit over fixed arc lengths in mm
 
 
 def analyse(x: np.ndarray, damage: np.ndarray, dx: float, cfg: CaseCfg, reference: ReferencePath | None = None,
@@ -42,7 +42,7 @@ def analyse(x: np.ndarray, damage: np.ndarray, dx: float, cfg: CaseCfg, referenc
     m = cfg.material
     cR = rayleigh_wave_speed(m.E, m.nu, m.rho, m.plane)
     metrics = path_metrics(path, reference, tips_mm=np.asarray(tips) * 1e3, dx_mm=dx * 1e3, history=hist,
-                           rayleigh_speed=cR, threshold=threshold)
+                           rayleigh_speed=cR, threshold=threshold, x=x, damage=damage, initial_damage=init)
     metrics.update(rayleigh_speed_m_s=cR, threshold=threshold, dx_mm=dx * 1e3,
                    reference=None if reference is None else {"name": reference.name, "kind": reference.kind,
                                                               "source": reference.source})

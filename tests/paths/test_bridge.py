@@ -41,7 +41,7 @@ def test_branch_0_of_each_tip_is_its_wing_not_the_bridge():
         main = grp[0]
         assert main[0] == pytest.approx(np.array(tip) * 1e3)
         assert np.hypot(*(main[-1] - np.array(w[1]) * 1e3)) <= 1.5  # ends at the end of the wing
-        # the kink fit of pdfail.metrics at dx = 1 mm (2 to 8 mm from the tip); the centre line's one-node jogs
+        # the kink fit of pdfail.metrics at dx = 1 mm (2 to 10 mm from the tip); the centre line's one-node jogs
         # cost up to 9 deg at this dx (docs/metrics.md), far from the bridge's -45 / +45 deg
         s0, s1 = kink_window(DX * 1e3)
         assert initial_direction(main, s1, skip=s0) == pytest.approx(angle, abs=10.0)

@@ -29,9 +29,9 @@ def path_df(*lines):
 
 
 def test_windows():
-    assert kink_window(None) == (1.0, KINK_LENGTH_MM) == (1.0, 8.0)
-    assert kink_window(0.25) == (1.0, 8.0) and kink_window(0.5) == (1.0, 8.0)
-    assert kink_window(1.0) == (2.0, 8.0)
+    assert kink_window(None) == (1.0, KINK_LENGTH_MM) == (1.0, 10.0)
+    assert kink_window(0.25) == (1.0, 10.0) and kink_window(0.5) == (1.0, 10.0)
+    assert kink_window(1.0) == (2.0, 10.0)
     assert kink_window(2.0) == (4.0, 16.0)  # coarse grid: at least 6 dx of path
 
 
@@ -42,8 +42,8 @@ def test_reference_kink_angle_does_not_depend_on_dx():
     angles = [path_metrics(sim, ref, tips_mm=[(5.0, 5.0)], dx_mm=dx)["reference_kink_angle_deg"]
               for dx in (1.0, 0.5, 0.25)]
     assert angles[0] == angles[1] == angles[2]
-    # the chord of the arc between 1 and 8 mm: the tangent at 4.5 mm, 120 + 4.5/36 rad
-    assert angles[0] == pytest.approx(120.0 + math.degrees(4.5 / 36.0), abs=0.2)
+    # the chord of the arc between 1 and 10 mm: the tangent at 5.5 mm, 120 + 5.5/36 rad
+    assert angles[0] == pytest.approx(120.0 + math.degrees(5.5 / 36.0), abs=0.2)
 
 
 def _straight_crack_errors(dx: float, angles) -> np.ndarray:
@@ -88,3 +88,43 @@ def test_deviation_uses_the_main_branch_and_reports_all_branches():
     assert m["mean_deviation_all_branches_mm"] > 0.5
     assert m["path_length_ratio"] == pytest.approx(1.0)
     assert m["crack_length_mm"] == pytest.approx(40.0)
+
+
+def _pd_crack_errors(dx: float, m: float, tip_offset=(0.0, 0.0), use_damage: bool = True) -> np.ndarray:
+    """Kink errors on exact PD damage fields: the bonds crossing a pre-crack (to x = 30 mm) and a straight
+    crack from its tip at each angle of ANGLES cut from an 80 x 80 mm grid, damage from the cut bonds."""
+    from pdfail.model.discretization import discretize
+    from pdfail.model.geometry import Rectangle, Segment
+    from pdfail.solver.kernels.csr import damage as damage_kernel
+
+    def phi(disc):
+        out = np.empty(disc.n_nodes)
+        damage_kernel(disc.row_ptr, disc.sid, disc.alive0, disc.stencil.beta, out)
+        return out
+
+    tip = np.array([0.03, 0.04]) + np.asarray(tip_offset) * dx
+    box, pre = Rectangle(0.0, 0.0, 0.08, 0.08), Segment(-dx, tip[1], tip[0], tip[1])
+    init = phi(discretize(box, dx, m * dx, 0.005, cracks=[pre]))
+    errors = []
+    for ang in ANGLES:
+        end = tip + 0.03 * np.array([math.cos(math.radians(ang)), math.sin(math.radians(ang))])
+        disc = discretize(box, dx, m * dx, 0.005, cracks=[pre, Segment(tip[0], tip[1], end[0], end[1])])
+        d = phi(disc)
+        df = extract_path(disc.x, d, dx, [tuple(tip)], initial_damage=init)
+        kw = {"x": disc.x, "damage": d, "initial_damage": init} if use_damage else {}
+        errors.append(path_metrics(df, None, tips_mm=[tip * 1e3], dx_mm=dx * 1e3, **kw)["kink_angle_deg"] - ang)
+    return np.array(errors)
+
+
+@pytest.mark.parametrize("dx", [0.5e-3, 1e-3])
+@pytest.mark.parametrize("m", [3.0, 4.0])
+def test_kink_from_the_damage_field_is_sub_grid(dx, m):
+    """docs/metrics.md: with the damage field the kink angle is fitted to the damaged nodes, not to the
+    centre line: on exact PD damage of straight cracks at -75 to 75 deg (two tip positions) within 2 deg at
+    dx = 0.5 and 1 mm (measured: 1.4 and 1.2 deg at dx = 0.5 mm, 1.98 and 1.35 deg at 1 mm for m = 3 and 4),
+    where the centre line over the same window is off by up to 4.3 deg (m = 3)."""
+    err = np.r_[_pd_crack_errors(dx, m), _pd_crack_errors(dx, m, (0.3, 0.2))]
+    assert np.abs(err).max() <= 2.0 and np.sqrt((err**2).mean()) <= 1.0, np.round(err, 2)
+    if dx == 1e-3:
+        line = _pd_crack_errors(dx, m, use_damage=False)
+        assert np.abs(line).max() > 2.0  # the centre line's staircase misses the 2 deg the damage fit meets
