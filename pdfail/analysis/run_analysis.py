@@ -19,7 +19,8 @@ from .paths import check_threshold, crack_tips, extract_path, write_path_csv
 from .reference import ReferencePath
 
 #: Bump when path extraction or metrics change, so that ``pdfail study --resume`` redoes the analysis.
-ANALYSIS_VERSION = 5  # 5: kink angle from the damaged nodes (sub-grid) over 10 mm; 4: kink fit over fixed arc lengths in mm
+#: 5: kink angle from the damaged nodes (sub-grid) over 10 mm; 4: kink fit over fixed arc lengths in mm.
+ANALYSIS_VERSION = 5
 
 
 def analyse(x: np.ndarray, damage: np.ndarray, dx: float, cfg: CaseCfg, reference: ReferencePath | None = None,
