@@ -32,12 +32,17 @@ def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:
     if not len(band):
         return []
     head = ["specimen", "criterion", "delta (mm)", "m", "rotations (deg)", "kink, specimen frame (deg)",
-            "kink spread (deg)", "mean deviation min-max (mm)"]
+            "kink spread (deg)", "kink, lattice frame (deg)", "max offset from a lattice direction (deg)",
+            "mean deviation min-max (mm)"]
     rows = [[r["specimen"], r["criterion"], f"{r['horizon_mm']:g}", f"{r['m']:g}", r["rotations_deg"],
-             r["kink_specimen_deg:values"], f"{r['kink_specimen_deg:spread']:.1f}",
-             f"{r['mean_deviation_mm:min']:.2f}-{r['mean_deviation_mm:max']:.2f}"] for r in band.to_dict("records")]
+             r["kink_specimen_deg:values"], f"{r['kink_specimen_deg:spread']:.1f}", r["kink_lattice_deg:values"],
+             f"{r['lattice_offset_deg:max']:.1f}",
+             f"{r['mean_deviation_mm:min']:.2f}-{r['mean_deviation_mm:max']:.2f}"]
+            for r in band.to_dict("records")]
     return ["## Lattice band", "", "The specimen turned inside the lattice ([lattice_band.csv](lattice_band.csv)); "
-            "a criterion whose crack follows the lattice has a wide band.", "", _md_table(head, rows), ""]
+            "a criterion whose crack follows the lattice has a wide band in the specimen's frame and a "
+            "small offset from a lattice direction (multiples of 45 deg) in the lattice's frame.", "",
+            _md_table(head, rows), ""]
 
 
 def render_report(study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict[str, list[Path]],

@@ -80,10 +80,22 @@ BAND_METRICS = ("mean_deviation_mm", "hausdorff_mm", "kink_specimen_deg", "kink_
                 "crack_length_mm", "initiation_time_s")
 
 
+def lattice_offset(angle_deg: float) -> float:
+    """Distance (deg) of a direction from the nearest lattice direction of the square grid (multiples of 45 deg);
+    NaN stays NaN."""
+    if not math.isfinite(angle_deg):
+        return math.nan
+    r = angle_deg % 45.0
+    return min(r, 45.0 - r)
+
+
 def lattice_band_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
     """Per rotated specimen, criterion and (delta, m): min, max and spread (max - min) over the rotations of
     each of :data:`BAND_METRICS`, from the ok runs; the kink angle in the specimen's frame is the run's kink
-    minus the rotation, wrapped into (-180, 180]. Empty when the study has no rotation sweep."""
+    minus the rotation, wrapped into (-180, 180]. The run's own kink is in the lattice's frame (the grid does
+    not turn): ``kink_lattice_deg:values`` lists it and ``lattice_offset_deg:max`` is the largest distance of
+    it from a lattice direction (a multiple of 45 deg) over the rotations: near 0 while the specimen-frame
+    kink spreads, the crack locks to the lattice. Empty when the study has no rotation sweep."""
     spec = {label: sc.specimen for label, sc in study.cases.items() if sc.specimen}
     if not spec or not len(df):
         return pd.DataFrame()
@@ -100,5 +112,8 @@ def lattice_band_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
             lo, hi = v.min(), v.max()
             rec.update({f"{metric}:min": lo, f"{metric}:max": hi, f"{metric}:spread": hi - lo})
         rec["kink_specimen_deg:values"] = " ".join(f"{k:.1f}" for k in g["kink_specimen_deg"])
+        lattice = pd.to_numeric(g["kink_angle_deg"], errors="coerce")
+        rec["kink_lattice_deg:values"] = " ".join(f"{k:.1f}" for k in lattice)
+        rec["lattice_offset_deg:max"] = max((lattice_offset(k) for k in lattice), default=math.nan)
         out.append(rec)
     return pd.DataFrame(out)

@@ -177,4 +177,6 @@ def test_lattice_band_reports_the_specimen_frame_and_the_spread(tmp_path):
     assert rec["specimen"] == "rot" and rec["runs"] == 3 and rec["rotations_deg"] == "0 22.5 -30"
     assert rec["kink_specimen_deg:values"] == "2.0 -1.0 179.0"
     assert rec["kink_specimen_deg:spread"] == pytest.approx(180.0)
+    assert rec["kink_lattice_deg:values"] == "2.0 21.5 149.0"  # the runs' own kinks: the grid does not turn
+    assert rec["lattice_offset_deg:max"] == pytest.approx(21.5)  # 2.0, 21.5 and 14.0 deg from 0, 45 and 135
     assert rec["mean_deviation_mm:min"] == 0.4 and rec["mean_deviation_mm:spread"] == pytest.approx(0.5)
