@@ -328,6 +328,34 @@ class OutputCfg(Strict):
     snapshots: PositiveCount = Field(10, description="damage snapshots kept in result.npz (evenly spaced in steps)")
     fields: list[Literal["stress"]] = Field(default_factory=list, description="extra fields computed and saved: "
                                                                               "stress")
+    checkpoint_every: PositiveCount | None = Field(
+        None, description="write checkpoint.npz every this many steps (explicit solver) or converged load steps "
+                          "(adr solver), for pdfail run --restart; none: no checkpoint (docs/quasi-static.md)")
+
+
+# ---------------------------------------------------------------- solver (docs/quasi-static.md)
+class ExplicitSolverCfg(Strict):
+    """Velocity-Verlet time integration of the dynamic problem (the default)."""
+
+    type: Literal["explicit"] = Field("explicit", description="explicit dynamics over time.end_time (or steps)")
+
+
+class ADRSolverCfg(Strict):
+    """Quasi-static loading by adaptive dynamic relaxation (Kilic & Madenci 2010; pdfail.solver.relaxation)."""
+
+    type: Literal["adr"] = Field(description="adaptive dynamic relaxation, displacement-controlled load steps")
+    load_steps: PositiveCount = Field(
+        description="load steps N (dimensionless): step k holds the boundary motion of time k end_time / N")
+    tolerance: PositiveFinite = Field(
+        1e-4, lt=1.0, description="converged when ||L + b|| over the free degrees of freedom <= tolerance x "
+                                  "||external forces and reactions|| (dimensionless)")
+    max_iterations: PositiveCount = Field(
+        100_000, description="ADR iterations allowed per equilibrium solve (dimensionless); more is an error")
+    max_reequilibrations: PositiveCount = Field(
+        50, description="times one load step may break bonds and re-equilibrate (dimensionless)")
+
+
+SolverCfg = Annotated[ExplicitSolverCfg | ADRSolverCfg, Field(discriminator="type")]
 
 
 class CaseCfg(Strict):
@@ -353,6 +381,7 @@ class CaseCfg(Strict):
     time: TimeCfg = Field(description="run length and time step")
     criterion: CriterionCfg | None = Field(None, description="failure criterion (none: elastic run)")
     output: OutputCfg = Field(OutputCfg(), description="snapshots and extra fields")
+    solver: SolverCfg = Field(ExplicitSolverCfg(), description="explicit dynamics (default) or quasi-static adr")
 
 
 

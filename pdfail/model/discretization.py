@@ -6,6 +6,7 @@ integer offsets (the *stencil*): bonds store only their neighbour index (int32) 
 (the smallest of uint8/uint16/uint32 that holds every id: :func:`sid_dtype`; uint32 above 65,536 offsets, m of
 about 144); xi, |xi|, omega and the volume-correction factor beta live in per-stencil tables.
 """
+
 from __future__ import annotations
 
 import math
@@ -194,9 +195,7 @@ def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
         return True
     if o3 == 0 and _on_segment(ax, ay, bx, by, px, py, tol):
         return True
-    if o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol):
-        return True
-    return False
+    return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
 
 
 @nb.njit(parallel=True, cache=True)
@@ -231,8 +230,16 @@ def cut_precracks(disc: Discretization, cracks: list[Segment]) -> int:
     return total
 
 
-def discretize(shape: Shape, dx: float, horizon: float, thickness: float, *, influence: str = "one",
-               volume_correction: str = "partial_area", cracks: list[Segment] | None = None) -> Discretization:
+def discretize(
+    shape: Shape,
+    dx: float,
+    horizon: float,
+    thickness: float,
+    *,
+    influence: str = "one",
+    volume_correction: str = "partial_area",
+    cracks: list[Segment] | None = None,
+) -> Discretization:
     """Nodes, families (CSR), stencil and pre-cracks for ``shape`` (REFERENCE §1, §6)."""
     if not dx > 0:
         raise PdfailError(f"dx must be > 0, got {dx}")
@@ -243,8 +250,20 @@ def discretize(shape: Shape, dx: float, horizon: float, thickness: float, *, inf
     if len(x) == 0:
         raise PdfailError("the body contains no node at this dx")
     row_ptr, col, sid = build_families(x, grid, stencil, dx)
-    disc = Discretization(x, grid, float(dx), float(horizon), float(thickness), row_ptr, col, sid, stencil,
-                          np.ones(len(col), np.uint8), influence, volume_correction)
+    disc = Discretization(
+        x,
+        grid,
+        float(dx),
+        float(horizon),
+        float(thickness),
+        row_ptr,
+        col,
+        sid,
+        stencil,
+        np.ones(len(col), np.uint8),
+        influence,
+        volume_correction,
+    )
     if cracks:
         cut_precracks(disc, cracks)
     return disc
