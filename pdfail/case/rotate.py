@@ -125,7 +125,7 @@ def _motions(bcs: list[dict[str, Any]], r: Rotation, file: str | None) -> list[d
             continue
         if b["type"] == "fixed":
             out.append(b)
-        elif b["type"] == "roller" or b["component"] in ("x", "y") and b.get("direction_deg") is None:
+        elif b["type"] == "roller" or (b["component"] in ("x", "y") and b.get("direction_deg") is None):
             j = _partner(bcs, i) if b["type"] != "roller" else None
             if j is not None:  # two components of one motion: a vector
                 used.add(j)
