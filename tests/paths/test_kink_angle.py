@@ -95,12 +95,13 @@ def _pd_crack_errors(dx: float, m: float, tip_offset=(0.0, 0.0), use_damage: boo
     crack from its tip at each angle of ANGLES cut from an 80 x 80 mm grid, damage from the cut bonds."""
     from pdfail.model.discretization import discretize
     from pdfail.model.geometry import Rectangle, Segment
-    from pdfail.solver.kernels.csr import damage as damage_kernel
 
-    def phi(disc):
-        out = np.empty(disc.n_nodes)
-        damage_kernel(disc.row_ptr, disc.sid, disc.alive0, disc.stencil.beta, out)
-        return out
+    def phi(disc):  # paper eq. 7: 1 - sum(intact beta) / sum(beta) over each family (numpy, not the kernel)
+        beta = disc.stencil.beta[disc.sid]
+        rows = np.repeat(np.arange(disc.n_nodes), np.diff(disc.row_ptr))
+        total = np.bincount(rows, beta, disc.n_nodes)
+        intact = np.bincount(rows, beta * (disc.alive0 != 0), disc.n_nodes)
+        return 1.0 - np.divide(intact, total, out=np.ones_like(total), where=total > 0)
 
     tip = np.array([0.03, 0.04]) + np.asarray(tip_offset) * dx
     box, pre = Rectangle(0.0, 0.0, 0.08, 0.08), Segment(-dx, tip[1], tip[0], tip[1])
