@@ -14,6 +14,7 @@ Either it names a CSV of x, y points relative to its own folder::
     origin_row: null            # a data row holding an origin subtracted from the points
     transform: {scale: 1.0, rotation_deg: 0.0, offset: [0.0, 0.0]}   # p_case = R(rot) (scale (p - origin)) + offset
     kink_angle_deg: null        # optional: absolute direction of first growth in the case frame
+    force_displacement: {...}   # optional: an experimental load-displacement curve (pdfail.analysis.load_displacement)
 
 or it is a theory line from a start point at an angle (degrees, counter-clockwise from +x, case frame)::
 
@@ -33,6 +34,7 @@ import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -60,6 +62,7 @@ class ReferencePath:
     kink_angle_deg: float | None = None
     name: str = ""
     estimate: bool = False  # an estimate, not a published value: labelled "(estimate)" in tables and figures
+    force_displacement: Any = None  # a ForceDisplacementCurve (pdfail.analysis.load_displacement) or None
 
     @property
     def start_mm(self) -> np.ndarray:
@@ -137,13 +140,20 @@ def parse_reference(data, *, file: str, base: Path) -> ReferencePath:
     name = cfg.name or Path(file).stem
     if cfg.csv is None:
         assert cfg.start_mm is not None and cfg.angle_deg is not None and cfg.length_mm is not None  # checked
-        return theory_reference(cfg.start_mm, cfg.angle_deg, cfg.length_mm, cfg.source, name, cfg.estimate)
-    csv = Path(cfg.csv) if Path(cfg.csv).is_absolute() else (base / cfg.csv).resolve()
-    pts = read_points(csv, cfg.columns, file=file, separator=cfg.separator, skip_rows=cfg.skip_rows,
-                      origin_row=cfg.origin_row)
-    tr = cfg.transform
-    pts = apply_transform(pts, tr.scale, tr.rotation_deg, tr.offset) * UNITS_MM[cfg.units]
-    return ReferencePath(cfg.kind, cfg.source, pts, cfg.kink_angle_deg, name, cfg.estimate)
+        ref = theory_reference(cfg.start_mm, cfg.angle_deg, cfg.length_mm, cfg.source, name, cfg.estimate)
+    else:
+        csv = Path(cfg.csv) if Path(cfg.csv).is_absolute() else (base / cfg.csv).resolve()
+        pts = read_points(csv, cfg.columns, file=file, separator=cfg.separator, skip_rows=cfg.skip_rows,
+                          origin_row=cfg.origin_row)
+        tr = cfg.transform
+        pts = apply_transform(pts, tr.scale, tr.rotation_deg, tr.offset) * UNITS_MM[cfg.units]
+        ref = ReferencePath(cfg.kind, cfg.source, pts, cfg.kink_angle_deg, name, cfg.estimate)
+    if cfg.force_displacement is not None:
+        from .load_displacement import parse_force_displacement
+
+        ref.force_displacement = parse_force_displacement(cfg.force_displacement, file=file, base=base,
+                                                          source=cfg.source)
+    return ref
 
 
 def check_extent(ref: ReferencePath, outline, *, fraction: float = MIN_SPAN_FRACTION, file: str | None = None) -> None:
@@ -172,7 +182,8 @@ def load_reference(path: str | Path, *, cfg=None, tol_mm: float = 1.0) -> Refere
     """Read a reference YAML (see module doc). With ``cfg`` (a CaseCfg) the points must lie in the body and
     span a sensible part of it."""
     p = Path(path)
-    ref = parse_reference(read_yaml(p), file=str(p), base=p.parent)
+    data = read_yaml(p)
+    ref = parse_reference(data, file=str(p), base=p.parent)
     if cfg is not None:
         from .paths import body_outline
 

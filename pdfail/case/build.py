@@ -7,7 +7,7 @@ before discretising (pdfail.case.limits).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from shapely.geometry import LineString
@@ -58,6 +58,8 @@ class BuiltCase:
     initial_velocity: tuple[np.ndarray, np.ndarray]
     protected: np.ndarray | None = None
     end_time: float = 0.0  # s: the explicit run's duration; the adr solver's load steps span it
+
+    history_sets: dict[str, np.ndarray] = field(default_factory=dict)  # the node sets of history.csv
 
     @property
     def quasi_static(self) -> bool:
@@ -225,4 +227,15 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
     if cfg.solver.type == "adr":
         n_steps = cfg.solver.load_steps
     return BuiltCase(cfg, shape, disc, model, nodes.sets, loading, criterion, dt, dt_stable, n_steps, velocity,
-                     protected, end_time)
+                     protected, end_time, _history_sets(cfg, nodes))
+
+
+def _history_sets(cfg: CaseCfg, nodes: _NodeSets) -> dict[str, np.ndarray]:
+    """{name: nodes} of history.csv (pdfail.case.history.history_set_names); unknown names name their field."""
+    from .history import history_set_names
+
+    if cfg.output.load is not None:
+        nodes("output.load.set", cfg.output.load.set)
+    for i, name in enumerate(cfg.output.history):
+        nodes(f"output.history.{i}", name)
+    return {name: nodes.sets[name] for name in history_set_names(cfg)}

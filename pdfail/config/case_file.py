@@ -322,6 +322,13 @@ class CriterionCfg(Strict):
                                                                      "schema: pdfail criteria --json)")
 
 
+class LoadObservableCfg(Strict):
+    """The load-displacement curve of a run: force and mean displacement of one node set along one axis."""
+
+    set: str = Field(description="node set (its force and mean displacement in history.csv)")
+    component: Literal["x", "y"] = Field(description="the axis of the force and the displacement")
+
+
 class OutputCfg(Strict):
     """What the run folder keeps besides the final state."""
 
@@ -331,6 +338,16 @@ class OutputCfg(Strict):
     checkpoint_every: PositiveCount | None = Field(
         None, description="write checkpoint.npz every this many steps (explicit solver) or converged load steps "
                           "(adr solver), for pdfail run --restart; none: no checkpoint (docs/quasi-static.md)")
+    # history, load-displacement and ParaView output (docs/outputs.md)
+    history: list[str] = Field(default_factory=list, description=(
+        "extra node sets in history.csv (sets with a boundary condition or a load are always there)"))
+    history_every: PositiveCount | None = Field(None, description=(
+        "steps between history.csv rows; default max(50, steps / 5000)"))
+    load: LoadObservableCfg | None = Field(None, description=(
+        "the set and component of the load-displacement curve (peak force in studies); default: the first "
+        "boundary condition with a non-zero prescribed motion"))
+    vtu: Flag | PositiveCount = Field(False, description=(
+        "ParaView output (vtu/ folder, result.pvd): true = a frame at every snapshot, N = at every N-th"))
 
 
 # ---------------------------------------------------------------- solver (docs/quasi-static.md)

@@ -85,8 +85,8 @@ def test_interrupted_and_restarted_run_equals_the_uninterrupted_one(tmp_path, so
     for key in a:
         assert np.array_equal(a[key], b[key]), key
     assert np.array_equal(whole.sim.alive, again.sim.alive) and whole.sim.broken_pairs == again.sim.broken_pairs
-    if solver == "adr":
-        assert (tmp_path / "whole" / "history.csv").read_text() == (tmp_path / "cut" / "history.csv").read_text()
+    # the history continues where the checkpoint was taken: same rows, energy balance included
+    assert (tmp_path / "whole" / "history.csv").read_text() == (tmp_path / "cut" / "history.csv").read_text()
     if criterion == "energy":
         assert np.array_equal(whole.sim.work, again.sim.work)
 

@@ -55,10 +55,10 @@ def test_every_load_step_is_converged_below_the_tolerance(run):
     assert hist["broken_pairs"].iloc[-1] == outcome.sim.broken_pairs > 0
     # the load-displacement curve: linear (Hooke) before the crack grows, then the plate unloads
     elastic = hist[hist["broken_pairs"] == 0]
-    stiffness = elastic["top_Ry_N"] / elastic["top_uy_m"]
+    stiffness = elastic["top.fy_N"] / elastic["top.uy_m"]
     assert len(elastic) >= 2 and np.ptp(stiffness) < 1e-3 * stiffness.mean()
-    assert np.allclose(hist["top_Ry_N"], -hist["bottom_Ry_N"], rtol=1e-3, atol=1e-3 * hist["top_Ry_N"].max())
-    assert hist["top_Ry_N"].iloc[-1] < 0.5 * hist["top_Ry_N"].max()
+    assert np.allclose(hist["top.fy_N"], -hist["bottom.fy_N"], rtol=1e-3, atol=1e-3 * hist["top.fy_N"].max())
+    assert hist["top.fy_N"].iloc[-1] < 0.5 * hist["top.fy_N"].max()
 
 
 def test_mode_one_crack_grows_straight(run):

@@ -45,11 +45,15 @@ def test_adr_run_writes_one_history_row_per_load_step(tmp_path):
     hist = pd.read_csv(out / "history.csv")
     assert list(hist["step"]) == [1, 2, 3, 4] and (hist["residual"] <= 1e-4).all()
     # velocity 1 m/s over the end time 2e-5 s: load step k holds the displacement 1 m/s x k 5e-6 s
-    assert np.allclose(hist["top_uy_m"], 5e-6 * hist["step"], rtol=1e-12)
-    assert np.allclose(hist["time"], 5e-6 * hist["step"], rtol=1e-12)
-    assert (hist["bottom_uy_m"] == 0).all() and (hist["broken_pairs"] == 0).all()
-    assert np.allclose(hist["top_Ry_N"] / hist["top_uy_m"], hist["top_Ry_N"][0] / hist["top_uy_m"][0], rtol=1e-3)
-    assert (hist["top_Ry_N"] > 0).all() and np.allclose(hist["top_Ry_N"], -hist["bottom_Ry_N"], rtol=1e-3)
+    assert np.allclose(hist["top.uy_m"], 5e-6 * hist["step"], rtol=1e-12)
+    assert np.allclose(hist["time_s"], 5e-6 * hist["step"], rtol=1e-12)
+    assert (hist["bottom.uy_m"] == 0).all() and (hist["broken_pairs"] == 0).all()
+    assert np.allclose(hist["top.fy_N"] / hist["top.uy_m"], hist["top.fy_N"][0] / hist["top.uy_m"][0], rtol=1e-3)
+    assert (hist["top.fy_N"] > 0).all() and np.allclose(hist["top.fy_N"], -hist["bottom.fy_N"], rtol=1e-3)
+    # linear elastic, no fracture: the grip's work (trapezoidal, exact for a linear curve) is the strain energy
+    W, U = hist["external_work_J"], hist["strain_energy_J"]
+    assert (W > 0).all() and np.allclose(U, W, rtol=1e-3)
+    assert (hist["energy_residual_J"].abs() < 1e-3 * W).all()
 
 
 def test_restart_without_a_checkpoint_is_a_one_line_error(tmp_path, capsys):
