@@ -188,10 +188,12 @@ def test_path_at_a_time_analyses_the_nearest_snapshot(tmp_path, capsys):
     c = cracking_case()
     res = pdfail.run(c, out=tmp_path / "run")
     (tmp_path / "case.yaml").write_text(yaml.safe_dump(c))
-    t_mid = res.snapshot_times[3] + 1e-9
+    # the energy-consistent s0 grows the crack early: 4.2 mm at snapshot 2, 9.3 mm at the end (14.9 at snapshot 3,
+    # where the centre line of the nearly through crack is longer than the final one)
+    t_mid = res.snapshot_times[2] + 1e-9
     assert main(["path", str(tmp_path / "run"), "--case", str(tmp_path / "case.yaml"), "--time", str(t_mid)]) == 0
     metrics = json.loads(capsys.readouterr().out)
-    assert metrics["analysis_time_s"] == pytest.approx(res.snapshot_times[3])
+    assert metrics["analysis_time_s"] == pytest.approx(res.snapshot_times[2])
     at_mid = pd.read_csv(tmp_path / "run" / "path.csv")
     assert at_mid[["x_mm", "y_mm"]].to_numpy() == pytest.approx(res.path(time=t_mid)[["x_mm", "y_mm"]].to_numpy())
     assert res.metrics(time=t_mid)["crack_length_mm"] == pytest.approx(metrics["crack_length_mm"])
