@@ -1,9 +1,11 @@
 """Critical-stretch criterion: a bond breaks when its stretch s = e/|xi| exceeds s0 (paper eq. 6).
 
-s0 is given, or derived from G0 with the 2D state-based LPS formula of Madenci & Oterkus (2014),
-s0 = sqrt(G0 / [(6 mu/pi + 16 (K2 - 2 mu)/(9 pi^2)) delta]) with K2 the 2D bulk modulus
-(``formula: lps``, the default, matching pdfail's LPS material), or the bond-based
-s0 = sqrt(4 pi G0 / (9 E delta)) (plane stress; ``formula: bond_based``). REFERENCE §5.
+s0 is given, or derived from G0 so that breaking every bond across a unit crack area dissipates G0:
+``formula: lps`` (the default) for pdfail's LPS material and the run's influence function,
+s0 = sqrt(G0 / ([c1 mu + c2 (K2 - 2 mu)] delta)) (:func:`pdfail.model.materials.critical_stretch_lps`);
+``madenci_oterkus``, the formula of Madenci & Oterkus (2014) derived for omega = delta/|xi| (c1 = 6/pi,
+c2 = 16/(9 pi^2)); or the bond-based s0 = sqrt(4 pi G0 / (9 E delta)) (plane stress; ``bond_based``).
+REFERENCE §5; tests/physics/test_fracture_energy.py measures the dissipation of a running crack.
 """
 from __future__ import annotations
 
@@ -14,15 +16,20 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
-from pdfail.model.materials import critical_stretch_bond_based, critical_stretch_lps
+from pdfail.model.materials import (
+    critical_stretch_bond_based,
+    critical_stretch_lps,
+    critical_stretch_madenci_oterkus,
+)
 
 
 class CriticalStretchParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     s0: PositiveFinite | None = Field(None, description="critical stretch, dimensionless (default: from G0)")
     G0: PositiveFinite | None = Field(None, description="fracture energy giving s0, J/m^2 (default: material.G0)")
-    formula: Literal["lps", "bond_based"] = Field("lps", description="s0 from G0: the LPS (state-based) or the "
-                                                                     "bond-based formula")
+    formula: Literal["lps", "madenci_oterkus", "bond_based"] = Field(
+        "lps", description="s0 from G0: lps (pdfail's LPS energy with the run's influence function), "
+                           "madenci_oterkus (their 2D state-based formula, for omega = delta/|xi|) or bond_based")
     tension_only: Flag = Field(True, description="break only stretched bonds (false: |s| > s0)")
 
 
@@ -68,13 +75,16 @@ class CriticalStretch(FailureCriterion):
     strength = "s0"  # the threshold itself (not G0), so a given s0 and a default from G0 are one parameter
 
     def strength_default(self, context):
-        """s0 from G0 (params, else material) with the LPS (default) or bond-based formula; None without G0."""
+        """s0 from G0 (params, else material) with the LPS formula for the run's influence function (default),
+        the Madenci-Oterkus or the bond-based formula; None without G0."""
         p, mat = self.params, context.material
         G0 = p.G0 if p.G0 is not None else mat.G0
         if G0 is None:
             return None
         if p.formula == "lps":
-            return critical_stretch_lps(mat.E, mat.nu, G0, context.horizon, mat.plane)
+            return critical_stretch_lps(mat.E, mat.nu, G0, context.horizon, mat.plane, context.influence)
+        if p.formula == "madenci_oterkus":
+            return critical_stretch_madenci_oterkus(mat.E, mat.nu, G0, context.horizon, mat.plane)
         return critical_stretch_bond_based(mat.E, G0, context.horizon, mat.plane)
 
     def bind(self, context):

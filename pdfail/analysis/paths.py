@@ -221,7 +221,7 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
         return empty
     dist, pred, src = dijkstra(g, indices=sorted(set(valid)), min_only=True, return_predecessors=True)
     bridge = _bridge_nodes(g, dist, pred, src) if len(valid) > 1 else None
-    rows = []
+    rows: list[pd.DataFrame] = []
     for t, s in zip(tips, starts, strict=True):
         if s < 0:
             continue
