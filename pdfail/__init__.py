@@ -11,6 +11,7 @@ strict parameter types :data:`Finite`, :data:`PositiveFinite`, :data:`NonNegativ
 
 Names are imported on first use (PEP 562), so ``import pdfail`` loads no numerical library.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -57,10 +58,32 @@ if TYPE_CHECKING:  # pragma: no cover
     from .criteria.interface import FIELDS, CriterionContext, FailureCriterion, Fields, NoParams
     from .model.bond_index import bonds_of, source_nodes
 
-__all__ = ["FIELDS", "ConfigError", "CriterionContext", "FailureCriterion", "Fields", "Finite", "Flag", "NoParams",
-           "NonNegativeFinite", "PdfailError", "PositiveCount", "PositiveFinite", "Result", "UnknownCriterion", "Vec2",
-           "__version__", "bonds_of", "hookimpl", "load_case", "load_result", "load_study", "run", "run_study",
-           "source_nodes"]
+__all__ = [
+    "FIELDS",
+    "ConfigError",
+    "CriterionContext",
+    "FailureCriterion",
+    "Fields",
+    "Finite",
+    "Flag",
+    "NoParams",
+    "NonNegativeFinite",
+    "PdfailError",
+    "PositiveCount",
+    "PositiveFinite",
+    "Result",
+    "UnknownCriterion",
+    "Vec2",
+    "__version__",
+    "bonds_of",
+    "hookimpl",
+    "load_case",
+    "load_result",
+    "load_study",
+    "run",
+    "run_study",
+    "source_nodes",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -1,4 +1,5 @@
 """``python -m pdfail``: the same as the ``pdfail`` console script."""
+
 import sys
 
 from .cli import main

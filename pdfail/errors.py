@@ -1,5 +1,6 @@
 """User-facing errors: each becomes a one-line message and an exit code in the CLI (2 bad input, 3 unstable run,
 4 criterion fault; 130 for :class:`Interrupted`)."""
+
 from __future__ import annotations
 
 import os

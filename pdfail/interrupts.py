@@ -7,6 +7,7 @@ After the first signal, later ones are ignored so that the clean-up runs to its 
 grace period, then SIGKILL). :func:`deferred` holds a signal back while a block that must not be cut (the final
 manifest write) runs, and raises it when the block ends.
 """
+
 from __future__ import annotations
 
 import signal

@@ -7,6 +7,7 @@ s0 = sqrt(G0 / ([c1 mu + c2 (K2 - 2 mu)] delta)) (:func:`pdfail.model.materials.
 c2 = 16/(9 pi^2)); or the bond-based s0 = sqrt(4 pi G0 / (9 E delta)) (plane stress; ``bond_based``).
 REFERENCE §5; tests/physics/test_fracture_energy.py measures the dissipation of a running crack.
 """
+
 from __future__ import annotations
 
 from typing import Literal
@@ -28,8 +29,10 @@ class CriticalStretchParams(BaseModel):
     s0: PositiveFinite | None = Field(None, description="critical stretch, dimensionless (default: from G0)")
     G0: PositiveFinite | None = Field(None, description="fracture energy giving s0, J/m^2 (default: material.G0)")
     formula: Literal["lps", "madenci_oterkus", "bond_based"] = Field(
-        "lps", description="s0 from G0: lps (pdfail's LPS energy with the run's influence function), "
-                           "madenci_oterkus (their 2D state-based formula, for omega = delta/|xi|) or bond_based")
+        "lps",
+        description="s0 from G0: lps (pdfail's LPS energy with the run's influence function), "
+        "madenci_oterkus (their 2D state-based formula, for omega = delta/|xi|) or bond_based",
+    )
     tension_only: Flag = Field(True, description="break only stretched bonds (false: |s| > s0)")
 
 
@@ -53,7 +56,7 @@ def _mark(nodes, offsets, values, row_ptr, s0, tension_only, last, mask):
     the number of bonds marked."""
     for t in range(len(last)):
         i = last[t]
-        mask[row_ptr[i]:row_ptr[i + 1]] = False
+        mask[row_ptr[i] : row_ptr[i + 1]] = False
     count = 0
     for t in range(len(nodes)):
         a = row_ptr[nodes[t]]
@@ -91,8 +94,9 @@ class CriticalStretch(FailureCriterion):
         super().bind(context)
         s0 = self.resolved_strength
         if s0 is None:
-            raise PdfailError("criterion 'critical_stretch': parameter s0 is required "
-                              "(give params.s0, params.G0 or material.G0)")
+            raise PdfailError(
+                "criterion 'critical_stretch': parameter s0 is required (give params.s0, params.G0 or material.G0)"
+            )
         self.s0 = s0
         self._mask = np.zeros(context.n_bonds, bool)
         self._last = np.zeros(0, np.int64)

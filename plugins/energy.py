@@ -12,6 +12,7 @@ With ``tension_only`` (default) a bond in compression (stretch <= 0) does not br
 The criterion keeps no state between steps (``state()`` is empty): the bond work is the solver's, saved in
 its checkpoint.
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -25,8 +26,9 @@ from pdfail.model.materials import critical_bond_work
 class EnergyParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     w_c: PositiveFinite | None = Field(None, description="critical bond work per V_i V_j, J/m^6 (default: from G0)")
-    G0: PositiveFinite | None = Field(None, description="fracture energy giving w_c = 3 G0/(2 h delta^3), J/m^2 "
-                                                        "(default: material.G0)")
+    G0: PositiveFinite | None = Field(
+        None, description="fracture energy giving w_c = 3 G0/(2 h delta^3), J/m^2 (default: material.G0)"
+    )
     tension_only: Flag = Field(True, description="a bond in compression (stretch <= 0) does not break")
 
 
@@ -60,8 +62,9 @@ class CriticalEnergy(FailureCriterion):
         super().bind(context)
         w_c = self.resolved_strength
         if w_c is None:
-            raise PdfailError("criterion 'energy': parameter w_c is required "
-                              "(give params.w_c, params.G0 or material.G0)")
+            raise PdfailError(
+                "criterion 'energy': parameter w_c is required (give params.w_c, params.G0 or material.G0)"
+            )
         self.w_c = w_c
         self._mask = np.zeros(context.n_bonds, bool)
 

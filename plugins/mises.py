@@ -17,6 +17,7 @@ Under uniaxial tension its maximum is 1.06 sigma at +-30 deg to the load, so bon
 axis break first. It is not sign-sensitive: compression breaks bonds like tension. sigma_crit defaults to
 sigma_t.
 """
+
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -29,16 +30,18 @@ from .mnsc import RULE_MISES, BondStress, TwoStageStressCriterion
 class MisesParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     sigma_crit: PositiveFinite | None = Field(None, description="von Mises strength, Pa (default: material.sigma_t)")
-    bond_stress: BondStress = Field("family", description="stress used on a bond: the family node's, the source "
-                                                          "node's, or their mean")
+    bond_stress: BondStress = Field(
+        "family", description="stress used on a bond: the family node's, the source node's, or their mean"
+    )
 
 
 class Mises(TwoStageStressCriterion):
     """Candidate nodes by sigma_vm >= sigma_crit, then bonds by sqrt(sigma_n^2 + 3 tau^2) >= sigma_crit."""
 
     name = "mises"
-    summary = ("von Mises: sigma_vm >= sigma_crit at a node, then sqrt(sn^2 + 3 tau^2) on each bond's plane "
-               "(pdfail rule)")
+    summary = (
+        "von Mises: sigma_vm >= sigma_crit at a node, then sqrt(sn^2 + 3 tau^2) on each bond's plane (pdfail rule)"
+    )
     Params = MisesParams
     rule = RULE_MISES
     strength = "sigma_crit"

@@ -16,6 +16,7 @@ Two stages every step, on the correspondence stress the solver computes from eac
 This module also holds :class:`TwoStageStressCriterion` and its compiled kernel, which the ``tresca`` and
 ``mises`` plugins reuse with their own node test and bond rule.
 """
+
 from __future__ import annotations
 
 import math
@@ -55,8 +56,9 @@ def _node_measure(rule, a, b, c, nu_zz):
 
 
 @nb.njit(parallel=True, cache=True)
-def two_stage_kernel(rule, mode, thr, thr_c, nu_zz, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len,
-                     sxx, syy, sxy, valid, cand, mask):
+def two_stage_kernel(
+    rule, mode, thr, thr_c, nu_zz, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, sxx, syy, sxy, valid, cand, mask
+):
     """Stage 1 (node test) and stage 2 (bond rule) fused in one pass over nodes.
 
     ``cand`` holds last step's candidate flags on entry and this step's on exit: rows of last step's
@@ -135,8 +137,10 @@ class TwoStageStressCriterion(FailureCriterion):
         mat = context.material
         thr = self.resolved_strength
         if thr is None:
-            raise PdfailError(f"criterion {self.name!r}: parameter {self.strength} is required "
-                              f"(give params.{self.strength} or material.sigma_t)")
+            raise PdfailError(
+                f"criterion {self.name!r}: parameter {self.strength} is required "
+                f"(give params.{self.strength} or material.sigma_t)"
+            )
         if not thr > 0:
             raise PdfailError(f"criterion {self.name!r}: parameter {self.strength} must be > 0, got {thr}")
         self.threshold = float(thr)
@@ -150,9 +154,26 @@ class TwoStageStressCriterion(FailureCriterion):
     def propose(self, fields):
         st = fields.stencil
         sxx, syy, sxy = fields.stress
-        count = two_stage_kernel(self.rule, self.mode, self.threshold, self.threshold_c, self.nu_zz,
-                                 fields.row_ptr, fields.col, fields.sid, fields.alive, st.xi_x, st.xi_y, st.length,
-                                 sxx, syy, sxy, fields.stress_valid, self.candidates, self._mask)
+        count = two_stage_kernel(
+            self.rule,
+            self.mode,
+            self.threshold,
+            self.threshold_c,
+            self.nu_zz,
+            fields.row_ptr,
+            fields.col,
+            fields.sid,
+            fields.alive,
+            st.xi_x,
+            st.xi_y,
+            st.length,
+            sxx,
+            syy,
+            sxy,
+            fields.stress_valid,
+            self.candidates,
+            self._mask,
+        )
         return self._mask if count else None
 
     def state(self):
@@ -173,10 +194,12 @@ class TwoStageStressCriterion(FailureCriterion):
 class MNSCParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     sigma_t: PositiveFinite | None = Field(None, description="tensile strength, Pa (default: material.sigma_t)")
-    sigma_c: PositiveFinite | None = Field(None, description="compressive strength (magnitude), Pa (default: "
-                                                             "material.sigma_c; none: no compressive check)")
-    bond_stress: BondStress = Field("family", description="stress used on a bond: the family node's (the paper's), "
-                                                          "the source node's, or their mean")
+    sigma_c: PositiveFinite | None = Field(
+        None, description="compressive strength (magnitude), Pa (default: material.sigma_c; none: no compressive check)"
+    )
+    bond_stress: BondStress = Field(
+        "family", description="stress used on a bond: the family node's (the paper's), the source node's, or their mean"
+    )
     compression: Flag = Field(True, description="also break bonds by the compressive check (false: tension only)")
 
 

@@ -16,6 +16,7 @@ shear axes break), where MNSC's runs normal to sigma_1. In-plane bonds see only 
 whose tau_max comes from the out-of-plane s3 (e.g. equal biaxial tension in plane stress) is a candidate
 but breaks no bond. tau_crit defaults to sigma_t / 2 (Tresca in uniaxial tension).
 """
+
 from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -28,8 +29,9 @@ from .mnsc import RULE_TRESCA, BondStress, TwoStageStressCriterion
 class TrescaParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     tau_crit: PositiveFinite | None = Field(None, description="shear strength, Pa (default: material.sigma_t / 2)")
-    bond_stress: BondStress = Field("family", description="stress used on a bond: the family node's, the source "
-                                                          "node's, or their mean")
+    bond_stress: BondStress = Field(
+        "family", description="stress used on a bond: the family node's, the source node's, or their mean"
+    )
 
 
 class Tresca(TwoStageStressCriterion):

@@ -17,6 +17,7 @@ Experimental curve (a key of a reference YAML, relative paths from its folder)::
       component: y
       sign: -1                              # case-frame values = sign x the CSV's (-1: compression reported > 0)
 """
+
 from __future__ import annotations
 
 import math
@@ -66,8 +67,10 @@ def load_observable(cfg) -> tuple[str, str] | None:
 def run_curve(history: Any, set_name: str, component: str) -> tuple[np.ndarray, np.ndarray]:
     """(d m, F N) of ``set_name`` along ``component`` from history.csv columns (a DataFrame or a dict)."""
     try:
-        return (np.asarray(history[f"{set_name}.u{component}_m"], float),
-                np.asarray(history[f"{set_name}.f{component}_N"], float))
+        return (
+            np.asarray(history[f"{set_name}.u{component}_m"], float),
+            np.asarray(history[f"{set_name}.f{component}_N"], float),
+        )
     except KeyError:
         raise KeyError(f"history.csv has no columns for set {set_name!r}") from None
 
@@ -82,8 +85,9 @@ def peak(d: np.ndarray, F: np.ndarray) -> tuple[float, float, float]:
     return float(abs(F[k])), float(s * d[k]), s
 
 
-def load_metrics(history_csv: Path, observable: tuple[str, str] | None,
-                 experiment: ForceDisplacementCurve | None = None) -> dict[str, float]:
+def load_metrics(
+    history_csv: Path, observable: tuple[str, str] | None, experiment: ForceDisplacementCurve | None = None
+) -> dict[str, float]:
     """The summary.csv load columns of one run (NaN where unknown)."""
     row = dict.fromkeys(LOAD_COLUMNS, math.nan)
     if observable is None or not Path(history_csv).is_file():
@@ -97,8 +101,9 @@ def load_metrics(history_csv: Path, observable: tuple[str, str] | None,
     return row
 
 
-def parse_force_displacement(cfg: ForceDisplacementCfg, *, file: str, base: Path,
-                             source: str = "") -> ForceDisplacementCurve:
+def parse_force_displacement(
+    cfg: ForceDisplacementCfg, *, file: str, base: Path, source: str = ""
+) -> ForceDisplacementCurve:
     """The validated ``force_displacement`` entry of a reference file (module doc): its curve in SI units."""
     from .reference import read_points
 

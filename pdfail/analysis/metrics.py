@@ -21,6 +21,7 @@ is branch 0 (pdfail.analysis.paths: the route from the tip longest off the bridg
 * path-length ratio: length of the main branch / length of the reference.
 A ``theory`` reference (a kink-angle line) is compared with the first ``length_mm`` of the main branch only.
 """
+
 from __future__ import annotations
 
 import math
@@ -43,8 +44,17 @@ KINK_SKIP_MM = 1.0
 KINK_SKIP_DX, KINK_MIN_DX = 2.0, 6.0
 #: Half-width (dx) of the band around the main branch whose damaged nodes give the kink direction.
 KINK_BAND_DX = 5.0
-KEYS = ("mean_deviation_mm", "hausdorff_mm", "kink_angle_deg", "reference_kink_angle_deg", "kink_angle_error_deg",
-        "path_length_ratio", "initiation_time_s", "max_tip_speed_over_cR", "crack_length_mm")
+KEYS = (
+    "mean_deviation_mm",
+    "hausdorff_mm",
+    "kink_angle_deg",
+    "reference_kink_angle_deg",
+    "kink_angle_error_deg",
+    "path_length_ratio",
+    "initiation_time_s",
+    "max_tip_speed_over_cR",
+    "crack_length_mm",
+)
 
 
 def polyline_length(p: np.ndarray) -> float:
@@ -148,8 +158,18 @@ def initial_direction(line: np.ndarray, fit_length: float, skip: float = 0.0) ->
     return math.degrees(math.atan2(d[1], d[0]))
 
 
-def _axis_fit(p: np.ndarray, w: np.ndarray, tip: np.ndarray, d: np.ndarray, c: np.ndarray, s0: float, s1: float,
-              band: float, dx: float, ax: int):
+def _axis_fit(
+    p: np.ndarray,
+    w: np.ndarray,
+    tip: np.ndarray,
+    d: np.ndarray,
+    c: np.ndarray,
+    s0: float,
+    s1: float,
+    band: float,
+    dx: float,
+    ax: int,
+):
     """Weighted centroids of the grid lines of constant p[:, ax] (columns for ax = 0, rows for 1) of the nodes within
     ``band`` of the line (c, d) between arc lengths s0 and s1 from ``tip``, and the weighted least-squares line
     through them: (direction, point) or None with fewer than 3 lines."""
@@ -172,8 +192,16 @@ def _axis_fit(p: np.ndarray, w: np.ndarray, tip: np.ndarray, d: np.ndarray, c: n
     return (dn if dn @ d >= 0 else -dn), (np.array([u.mean(), v0]) if ax == 0 else np.array([v0, u.mean()]))
 
 
-def damage_direction(line: np.ndarray, x_mm: np.ndarray, weight: np.ndarray, s0: float, s1: float, dx_mm: float,
-                     band_mm: float, iterations: int = 3) -> float:
+def damage_direction(
+    line: np.ndarray,
+    x_mm: np.ndarray,
+    weight: np.ndarray,
+    s0: float,
+    s1: float,
+    dx_mm: float,
+    band_mm: float,
+    iterations: int = 3,
+) -> float:
     """Angle (deg) of the crack from its damage: starting from the centre line's fit, the damage-weighted
     centroid of every grid column (and row) of the nodes within ``band_mm`` of the current line between arc
     lengths s0 and s1 from the tip, a weighted least-squares line through the centroids (columns and rows
@@ -260,8 +288,9 @@ def history_on_path(history: pd.DataFrame, path_df: pd.DataFrame, tips_mm) -> pd
     return out
 
 
-def _reference_metrics(out: dict[str, Any], grp: list[np.ndarray], reference: ReferencePath, step: float,
-                       kink_length_mm: float) -> None:
+def _reference_metrics(
+    out: dict[str, Any], grp: list[np.ndarray], reference: ReferencePath, step: float, kink_length_mm: float
+) -> None:
     """Deviation, Hausdorff, kink error and length ratio of the tip's branches ``grp`` against ``reference``."""
     rk = reference.kink_angle_deg
     if rk is None:
@@ -277,7 +306,8 @@ def _reference_metrics(out: dict[str, Any], grp: list[np.ndarray], reference: Re
     every = [clip_length(b, ref_len) for b in grp] if theory else grp
     out["mean_deviation_mm"], out["hausdorff_mm"] = deviation(main, [reference.points_mm], step)
     out["mean_deviation_all_branches_mm"], out["hausdorff_all_branches_mm"] = deviation(
-        every, [reference.points_mm], step)
+        every, [reference.points_mm], step
+    )
     if not theory and ref_len > 0:
         out["path_length_ratio"] = polyline_length(grp[0]) / ref_len
 
@@ -294,10 +324,22 @@ def _kink(line, s0, s1, dx_mm, x, damage, initial_damage, threshold) -> float:
     return initial_direction(line, s1, skip=s0)
 
 
-def path_metrics(path_df: pd.DataFrame, reference: ReferencePath | None, *, tips_mm, dx_mm: float,
-                 snap_time=None, snap_damage=None, x=None, rayleigh_speed=None, threshold: float = 0.35,
-                 kink_length_mm: float = KINK_LENGTH_MM, history: pd.DataFrame | None = None,
-                 damage: np.ndarray | None = None, initial_damage: np.ndarray | None = None) -> dict:
+def path_metrics(
+    path_df: pd.DataFrame,
+    reference: ReferencePath | None,
+    *,
+    tips_mm,
+    dx_mm: float,
+    snap_time=None,
+    snap_damage=None,
+    x=None,
+    rayleigh_speed=None,
+    threshold: float = 0.35,
+    kink_length_mm: float = KINK_LENGTH_MM,
+    history: pd.DataFrame | None = None,
+    damage: np.ndarray | None = None,
+    initial_damage: np.ndarray | None = None,
+) -> dict:
     """Path metrics (see module doc); NaN where not computable (no reference, no growth, no snapshots).
 
     ``x`` (m) with ``damage`` gives the sub-grid kink angle of the damaged nodes; ``initial_damage`` marks the

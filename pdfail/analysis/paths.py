@@ -18,6 +18,7 @@ leaf of the tree hangs a side branch off the part already drawn (branching crack
 them), longest first. Branches are ordered from the tip (or the junction) outward. Units: metres in,
 millimetres out (path.csv).
 """
+
 from __future__ import annotations
 
 import math
@@ -155,6 +156,7 @@ def _tree_branches(dist, pred, nodes, start, min_len, bridge=None):
     leaves = [k for k in nodes if not is_parent[k] and k != start]
     leaves.sort(key=lambda k: -dist[k])
     if bridge is not None and bridge[nodes].any() and leaves:
+
         def off_bridge(k):  # length after the route's last bridge node (the start counts as one)
             n = k
             while n != start and not bridge[n] and pred[n] >= 0:
@@ -183,10 +185,19 @@ def _tree_branches(dist, pred, nodes, start, min_len, bridge=None):
     return out
 
 
-def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: float = 0.35, *,
-                 exclude: np.ndarray | None = None, initial_damage: np.ndarray | None = None,
-                 attach_radius: float | None = None, min_branch: float | None = None,
-                 closing: bool = False) -> pd.DataFrame:
+def extract_path(
+    x: np.ndarray,
+    damage: np.ndarray,
+    dx: float,
+    tips,
+    threshold: float = 0.35,
+    *,
+    exclude: np.ndarray | None = None,
+    initial_damage: np.ndarray | None = None,
+    attach_radius: float | None = None,
+    min_branch: float | None = None,
+    closing: bool = False,
+) -> pd.DataFrame:
     """Crack path from a damage field: DataFrame ``branch, x_mm, y_mm``, each branch from its tip outward.
 
     x (n,2) m on the uniform node grid of spacing dx; tips [(x, y)] m. Pre-crack damage is left out by
@@ -203,8 +214,9 @@ def extract_path(x: np.ndarray, damage: np.ndarray, dx: float, tips, threshold: 
     attach = 4.0 * dx if attach_radius is None else attach_radius
     min_len = 3.0 * dx if min_branch is None else min_branch
     mask = _crack_mask(damage, threshold, exclude, initial_damage)
-    empty = pd.DataFrame({"branch": pd.Series([], dtype=int), "x_mm": pd.Series([], dtype=float),
-                          "y_mm": pd.Series([], dtype=float)})
+    empty = pd.DataFrame(
+        {"branch": pd.Series([], dtype=int), "x_mm": pd.Series([], dtype=float), "y_mm": pd.Series([], dtype=float)}
+    )
     tips = [tuple(map(float, t)) for t in tips]
     if not mask.any() or not tips:
         return empty

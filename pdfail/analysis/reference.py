@@ -28,6 +28,7 @@ Points are held in millimetres in the case frame. Against a case, every point mu
 points must span at least :data:`MIN_SPAN_FRACTION` of the body's size (a CSV in metres read as millimetres
 spans a thousandth of it). Bad input raises ConfigError naming file and field.
 """
+
 from __future__ import annotations
 
 import io
@@ -43,8 +44,17 @@ from ..config.files import read_text_capped, read_yaml, validate_mapping
 from ..config.reference_file import KINDS, UNITS_MM, ReferenceCfg, check_reference
 from ..errors import ConfigError
 
-__all__ = ["KINDS", "ReferencePath", "apply_transform", "check_extent", "check_inside", "load_reference",
-           "parse_reference", "read_points", "theory_reference"]
+__all__ = [
+    "KINDS",
+    "ReferencePath",
+    "apply_transform",
+    "check_extent",
+    "check_inside",
+    "load_reference",
+    "parse_reference",
+    "read_points",
+    "theory_reference",
+]
 
 #: Largest reference CSV read (bytes).
 MAX_CSV_BYTES = 64 * 2**20
@@ -73,8 +83,9 @@ class ReferencePath:
         return float(np.hypot(*np.diff(self.points_mm, axis=0).T).sum())
 
 
-def theory_reference(start_mm, angle_deg: float, length_mm: float, source: str, name: str = "theory",
-                     estimate: bool = False) -> ReferencePath:
+def theory_reference(
+    start_mm, angle_deg: float, length_mm: float, source: str, name: str = "theory", estimate: bool = False
+) -> ReferencePath:
     """A straight theory line from ``start_mm`` at ``angle_deg`` (CCW from +x) of ``length_mm``."""
     a = math.radians(float(angle_deg))
     s = np.asarray(start_mm, float)
@@ -93,8 +104,15 @@ def _read_table(csv: Path, separator: str, skip_rows: int, *, file: str) -> pd.D
         raise ConfigError(f"cannot read CSV: {str(exc).splitlines()[0]}", file=str(csv)) from None
 
 
-def read_points(csv: Path, columns: tuple[str, str] | list[str] | None, *, file: str, separator: str = ",",
-                skip_rows: int = 0, origin_row: int | None = None) -> np.ndarray:
+def read_points(
+    csv: Path,
+    columns: tuple[str, str] | list[str] | None,
+    *,
+    file: str,
+    separator: str = ",",
+    skip_rows: int = 0,
+    origin_row: int | None = None,
+) -> np.ndarray:
     """(k,2) float points from the two named (default: the first two) columns; >= 2 finite rows.
 
     With ``origin_row`` that data row is taken out and subtracted from the others.
@@ -102,10 +120,15 @@ def read_points(csv: Path, columns: tuple[str, str] | list[str] | None, *, file:
     df = _read_table(csv, separator, skip_rows, file=file)
     have = [str(c) for c in df.columns]
     if columns is None and len(have) < 2:
-        hint = next((f"; is the separator {c!r}?" for c in (";", "\t", " ", ",")
-                     if have and c in have[0] and c != separator), "")
-        raise ConfigError(f"needs 2 columns (x, y), the CSV has {len(have)}: {have}{hint}", file=str(csv),
-                          field="separator" if hint else "columns")
+        hint = next(
+            (f"; is the separator {c!r}?" for c in (";", "\t", " ", ",") if have and c in have[0] and c != separator),
+            "",
+        )
+        raise ConfigError(
+            f"needs 2 columns (x, y), the CSV has {len(have)}: {have}{hint}",
+            file=str(csv),
+            field="separator" if hint else "columns",
+        )
     cols = list(columns) if columns is not None else have[:2]
     missing = [c for c in cols if c not in have]
     if missing:
@@ -143,16 +166,18 @@ def parse_reference(data, *, file: str, base: Path) -> ReferencePath:
         ref = theory_reference(cfg.start_mm, cfg.angle_deg, cfg.length_mm, cfg.source, name, cfg.estimate)
     else:
         csv = Path(cfg.csv) if Path(cfg.csv).is_absolute() else (base / cfg.csv).resolve()
-        pts = read_points(csv, cfg.columns, file=file, separator=cfg.separator, skip_rows=cfg.skip_rows,
-                          origin_row=cfg.origin_row)
+        pts = read_points(
+            csv, cfg.columns, file=file, separator=cfg.separator, skip_rows=cfg.skip_rows, origin_row=cfg.origin_row
+        )
         tr = cfg.transform
         pts = apply_transform(pts, tr.scale, tr.rotation_deg, tr.offset) * UNITS_MM[cfg.units]
         ref = ReferencePath(cfg.kind, cfg.source, pts, cfg.kink_angle_deg, name, cfg.estimate)
     if cfg.force_displacement is not None:
         from .load_displacement import parse_force_displacement
 
-        ref.force_displacement = parse_force_displacement(cfg.force_displacement, file=file, base=base,
-                                                          source=cfg.source)
+        ref.force_displacement = parse_force_displacement(
+            cfg.force_displacement, file=file, base=base, source=cfg.source
+        )
     return ref
 
 
@@ -162,8 +187,12 @@ def check_extent(ref: ReferencePath, outline, *, fraction: float = MIN_SPAN_FRAC
     body_mm = math.hypot(x1 - x0, y1 - y0) * 1e3
     span = float(np.hypot(*np.ptp(ref.points_mm, axis=0)))
     if span < fraction * body_mm:
-        raise ConfigError(f"the reference spans {span:.3g} mm, under {fraction:.0%} of the body's {body_mm:.3g} mm: "
-                          "are its units right?", file=file, field="units")
+        raise ConfigError(
+            f"the reference spans {span:.3g} mm, under {fraction:.0%} of the body's {body_mm:.3g} mm: "
+            "are its units right?",
+            file=file,
+            field="units",
+        )
 
 
 def check_inside(ref: ReferencePath, outline, *, tol_mm: float = 1.0, file: str | None = None) -> None:
@@ -174,8 +203,12 @@ def check_inside(ref: ReferencePath, outline, *, tol_mm: float = 1.0, file: str 
     if (d > tol_mm).any():
         k = int(np.argmax(d))
         p = ref.points_mm[k]
-        raise ConfigError(f"reference point {k} ({p[0]:.3g}, {p[1]:.3g}) mm lies {d[k]:.3g} mm outside the body "
-                          "(check units and transform)", file=file, field="transform")
+        raise ConfigError(
+            f"reference point {k} ({p[0]:.3g}, {p[1]:.3g}) mm lies {d[k]:.3g} mm outside the body "
+            "(check units and transform)",
+            file=file,
+            field="transform",
+        )
 
 
 def load_reference(path: str | Path, *, cfg=None, tol_mm: float = 1.0) -> ReferencePath:

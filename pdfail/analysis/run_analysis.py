@@ -3,6 +3,7 @@
 ``analyse`` works on arrays (what :class:`pdfail.api.result.Result` calls); ``analyse_run`` is what the study
 runner calls: it reads ``result.npz`` written by :mod:`pdfail.case.run` and writes the files.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,9 +25,17 @@ from .reference import ReferencePath
 ANALYSIS_VERSION = 5
 
 
-def analyse(x: np.ndarray, damage: np.ndarray, dx: float, cfg: CaseCfg, reference: ReferencePath | None = None,
-            threshold: float = 0.35, *, snap_time: np.ndarray | None = None,
-            snap_damage: np.ndarray | None = None) -> tuple[pd.DataFrame, pd.DataFrame | None, dict]:
+def analyse(
+    x: np.ndarray,
+    damage: np.ndarray,
+    dx: float,
+    cfg: CaseCfg,
+    reference: ReferencePath | None = None,
+    threshold: float = 0.35,
+    *,
+    snap_time: np.ndarray | None = None,
+    snap_damage: np.ndarray | None = None,
+) -> tuple[pd.DataFrame, pd.DataFrame | None, dict]:
     """(path, tip history or None, metrics) of a damage field on the node grid of spacing ``dx`` (m).
 
     Pre-crack damage (nodes already at or above the threshold in the first snapshot) is not growth. The tip
@@ -43,11 +52,26 @@ def analyse(x: np.ndarray, damage: np.ndarray, dx: float, cfg: CaseCfg, referenc
         hist = history_on_path(hist, path, np.asarray(tips) * 1e3)
     m = cfg.material
     cR = rayleigh_wave_speed(m.E, m.nu, m.rho, m.plane)
-    metrics = path_metrics(path, reference, tips_mm=np.asarray(tips) * 1e3, dx_mm=dx * 1e3, history=hist,
-                           rayleigh_speed=cR, threshold=threshold, x=x, damage=damage, initial_damage=init)
-    metrics.update(rayleigh_speed_m_s=cR, threshold=threshold, dx_mm=dx * 1e3,
-                   reference=None if reference is None else {"name": reference.name, "kind": reference.kind,
-                                                              "source": reference.source})
+    metrics = path_metrics(
+        path,
+        reference,
+        tips_mm=np.asarray(tips) * 1e3,
+        dx_mm=dx * 1e3,
+        history=hist,
+        rayleigh_speed=cR,
+        threshold=threshold,
+        x=x,
+        damage=damage,
+        initial_damage=init,
+    )
+    metrics.update(
+        rayleigh_speed_m_s=cR,
+        threshold=threshold,
+        dx_mm=dx * 1e3,
+        reference=None
+        if reference is None
+        else {"name": reference.name, "kind": reference.kind, "source": reference.source},
+    )
     return path, hist, metrics
 
 
@@ -66,8 +90,9 @@ def run_dx(run_dir: Path, arrays: dict[str, np.ndarray], cfg: CaseCfg) -> float:
         return cfg.discretization.spacing
 
 
-def at_time(arrays: dict[str, np.ndarray], time: float | None) -> tuple[np.ndarray, np.ndarray | None,
-                                                                         np.ndarray | None, float | None]:
+def at_time(
+    arrays: dict[str, np.ndarray], time: float | None
+) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None, float | None]:
     """(damage, snapshot times, snapshot damage, t) to analyse: the final damage and every snapshot for ``time``
     None, else the damage snapshot nearest ``time`` (s) and the snapshots up to it."""
     snap_t, snap_d = arrays.get("snap_time"), arrays.get("snap_damage")
@@ -76,12 +101,18 @@ def at_time(arrays: dict[str, np.ndarray], time: float | None) -> tuple[np.ndarr
     if snap_t is None or snap_d is None or not len(snap_t):
         raise ValueError("the run has no damage snapshots to analyse at a time")
     k = int(np.argmin(np.abs(np.asarray(snap_t, float) - float(time))))
-    return np.asarray(snap_d[k], float), snap_t[:k + 1], snap_d[:k + 1], float(snap_t[k])
+    return np.asarray(snap_d[k], float), snap_t[: k + 1], snap_d[: k + 1], float(snap_t[k])
 
 
-def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | None = None,
-                threshold: float = 0.35, *, write_metrics: bool = False,
-                time: float | None = None) -> tuple[pd.DataFrame, dict]:
+def analyse_run(
+    run_dir: str | Path,
+    cfg: CaseCfg,
+    reference: ReferencePath | None = None,
+    threshold: float = 0.35,
+    *,
+    write_metrics: bool = False,
+    time: float | None = None,
+) -> tuple[pd.DataFrame, dict]:
     """Extract the crack path of a finished run, write ``path.csv`` and ``tip_history.csv``, return (path, metrics)
     (see :func:`analyse`); ``write_metrics`` also writes ``path_metrics.json``. ``time`` (s): analyse the damage
     snapshot nearest it instead of the final damage (metrics key ``analysis_time_s``: that snapshot's time)."""
@@ -91,8 +122,9 @@ def analyse_run(run_dir: str | Path, cfg: CaseCfg, reference: ReferencePath | No
         damage, snap_t, snap_d, t = at_time(r, time)
     except ValueError as exc:
         raise ConfigError(str(exc), file=str(run_dir)) from None
-    path, hist, metrics = analyse(r["x"], damage, run_dx(run_dir, r, cfg), cfg, reference, threshold,
-                                  snap_time=snap_t, snap_damage=snap_d)
+    path, hist, metrics = analyse(
+        r["x"], damage, run_dx(run_dir, r, cfg), cfg, reference, threshold, snap_time=snap_t, snap_damage=snap_d
+    )
     if t is None:  # the final state's time (a result without it: the last snapshot's)
         t = float(r["time"]) if "time" in r else (float(snap_t[-1]) if snap_t is not None and len(snap_t) else None)
     metrics["analysis_time_s"] = t

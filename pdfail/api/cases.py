@@ -3,6 +3,7 @@
 ``pdfail.run(case)`` runs in memory and returns a :class:`pdfail.api.result.Result`; with ``out=`` it also
 writes the run folder that ``pdfail run CASE --out DIR`` writes.
 """
+
 from __future__ import annotations
 
 import os
@@ -13,7 +14,6 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover
     from ..config.case_file import CaseCfg
     from .result import Result
-
 
 
 def _load(case: Any) -> tuple[CaseCfg, str | None]:
@@ -38,8 +38,13 @@ def load_case(case: CaseCfg | dict | str | os.PathLike) -> CaseCfg:
     return _load(case)[0]
 
 
-def run(case: CaseCfg | dict | str | os.PathLike, out: str | os.PathLike | None = None, *,
-        progress: bool | str | None = None, threads: int | None = None) -> Result:
+def run(
+    case: CaseCfg | dict | str | os.PathLike,
+    out: str | os.PathLike | None = None,
+    *,
+    progress: bool | str | None = None,
+    threads: int | None = None,
+) -> Result:
     """Run one case and return its :class:`Result`.
 
     ``out=None`` writes nothing; a folder writes ``result.npz``, ``manifest.json`` and ``history.csv`` there
@@ -58,5 +63,10 @@ def run(case: CaseCfg | dict | str | os.PathLike, out: str | os.PathLike | None 
     outcome = run_case(cfg, None if out is None else Path(out), file=file, progress=progress)
     if outcome.status == "unstable":
         warnings.warn(f"{cfg.name}: {outcome.error}", RuntimeWarning, stacklevel=2)
-    return result_from_arrays(outcome.arrays(), outcome.manifest, case=cfg,
-                              run_dir=None if out is None else Path(out), history=outcome.history)
+    return result_from_arrays(
+        outcome.arrays(),
+        outcome.manifest,
+        case=cfg,
+        run_dir=None if out is None else Path(out),
+        history=outcome.history,
+    )

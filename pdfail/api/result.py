@@ -4,6 +4,7 @@ A :class:`Result` comes from :func:`pdfail.run` (in memory, or also written to a
 :func:`load_result` (a run folder written by ``pdfail run``, ``pdfail.run(out=...)`` or a study). Positions
 are in metres; paths and metrics in millimetres, as in ``path.csv`` and ``summary.csv``.
 """
+
 from __future__ import annotations
 
 import os
@@ -84,8 +85,10 @@ class Result:
     def __repr__(self) -> str:
         stress = "stress" if self.stress is not None else "no stress"
         where = f", run_dir={str(self.run_dir)!r}" if self.run_dir is not None else ""
-        return (f"Result({self.name!r}, status={self.status!r}, nodes={len(self.x)}, dx={self.dx:g} m, "
-                f"grid={self.grid_shape}, t={self.time:g} s, {len(self.snapshot_times)} snapshots, {stress}{where})")
+        return (
+            f"Result({self.name!r}, status={self.status!r}, nodes={len(self.x)}, dx={self.dx:g} m, "
+            f"grid={self.grid_shape}, t={self.time:g} s, {len(self.snapshot_times)} snapshots, {stress}{where})"
+        )
 
     def snapshot_index(self, time: float) -> int:
         """The index of the damage snapshot nearest ``time`` (s)."""
@@ -116,12 +119,17 @@ class Result:
         if key not in self._paths:
             _, damage = self.damage_at(time)
             init = self.snapshot_damage[0] if len(self.snapshot_damage) else None
-            self._paths[key] = extract_path(self.x, damage, self.dx, crack_tips(self._case()), threshold,
-                                            initial_damage=init)
+            self._paths[key] = extract_path(
+                self.x, damage, self.dx, crack_tips(self._case()), threshold, initial_damage=init
+            )
         return self._paths[key].copy()
 
-    def metrics(self, reference: ReferencePath | str | os.PathLike | None = None,
-                threshold: float = 0.35, time: float | None = None) -> dict[str, Any]:
+    def metrics(
+        self,
+        reference: ReferencePath | str | os.PathLike | None = None,
+        threshold: float = 0.35,
+        time: float | None = None,
+    ) -> dict[str, Any]:
         """Path metrics of the final crack path, or of the damage snapshot nearest ``time`` (s) (the keys of
         ``path_metrics.json``: mean deviation, Hausdorff distance, kink angles, tip speed over c_R, ...) against
         ``reference``: a ReferencePath, a reference YAML file, the name of a shipped reference, or None (no
@@ -129,10 +137,12 @@ class Result:
         from ..analysis.run_analysis import analyse, at_time
 
         ref = load_reference_for(reference, self._case())
-        damage, snap_t, snap_d, t = at_time({"damage": self.damage, "snap_time": self.snapshot_times,
-                                             "snap_damage": self.snapshot_damage}, time)
-        _, _, metrics = analyse(self.x, damage, self.dx, self._case(), ref, threshold, snap_time=snap_t,
-                                snap_damage=snap_d)
+        damage, snap_t, snap_d, t = at_time(
+            {"damage": self.damage, "snap_time": self.snapshot_times, "snap_damage": self.snapshot_damage}, time
+        )
+        _, _, metrics = analyse(
+            self.x, damage, self.dx, self._case(), ref, threshold, snap_time=snap_t, snap_damage=snap_d
+        )
         metrics["analysis_time_s"] = self.time if t is None else t
         return metrics
 
@@ -142,8 +152,13 @@ class Result:
 
         return result_damage(self, ax=ax, time=time)
 
-    def plot_path(self, ax=None, reference: ReferencePath | str | os.PathLike | None = None,
-                  threshold: float = 0.35, time: float | None = None):
+    def plot_path(
+        self,
+        ax=None,
+        reference: ReferencePath | str | os.PathLike | None = None,
+        threshold: float = 0.35,
+        time: float | None = None,
+    ):
         """Draw the crack path over the specimen, and ``reference`` (as for :meth:`metrics`) when given."""
         from ..report.figures import result_path
 
@@ -161,8 +176,14 @@ def load_reference_for(reference: Any, cfg: CaseCfg) -> ReferencePath | None:
     return load_reference(resolve(reference, "reference"), cfg=cfg)
 
 
-def result_from_arrays(arrays: dict[str, np.ndarray], manifest: dict[str, Any], *, case: CaseCfg | None = None,
-                       run_dir: Path | None = None, history: dict[str, np.ndarray] | None = None) -> Result:
+def result_from_arrays(
+    arrays: dict[str, np.ndarray],
+    manifest: dict[str, Any],
+    *,
+    case: CaseCfg | None = None,
+    run_dir: Path | None = None,
+    history: dict[str, np.ndarray] | None = None,
+) -> Result:
     """A Result from the arrays of result.npz and the manifest (the case from its resolved_config if not given)."""
     if case is None and manifest.get("resolved_config"):
         from ..config.case_file import parse_case
@@ -172,12 +193,22 @@ def result_from_arrays(arrays: dict[str, np.ndarray], manifest: dict[str, Any], 
     n = len(arrays["x"])
     snaps = np.asarray(arrays.get("snap_damage", np.zeros((0, n))), float).reshape(-1, n)
     return Result(
-        x=np.asarray(arrays["x"], float), u=np.asarray(arrays["u"], float), v=np.asarray(arrays["v"], float),
-        damage=np.asarray(arrays["damage"], float), time=float(arrays["time"]),
-        snapshot_times=np.asarray(arrays.get("snap_time", np.zeros(0)), float), snapshot_damage=snaps,
+        x=np.asarray(arrays["x"], float),
+        u=np.asarray(arrays["u"], float),
+        v=np.asarray(arrays["v"], float),
+        damage=np.asarray(arrays["damage"], float),
+        time=float(arrays["time"]),
+        snapshot_times=np.asarray(arrays.get("snap_time", np.zeros(0)), float),
+        snapshot_damage=snaps,
         snapshot_broken_pairs=np.asarray(arrays.get("snap_broken_pairs", np.zeros(0, np.int64))),
-        grid=node_grid(arrays, dx=manifest.get("dx")), manifest=manifest, stress=arrays.get("stress"),
-        stress_valid=arrays.get("stress_valid"), case=case, run_dir=run_dir, _history=history)
+        grid=node_grid(arrays, dx=manifest.get("dx")),
+        manifest=manifest,
+        stress=arrays.get("stress"),
+        stress_valid=arrays.get("stress_valid"),
+        case=case,
+        run_dir=run_dir,
+        _history=history,
+    )
 
 
 def load_result(run_dir: str | os.PathLike) -> Result:

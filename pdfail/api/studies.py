@@ -1,4 +1,5 @@
 """Studies in a notebook: ``pdfail.load_study`` and ``pdfail.run_study`` (the summary as a pandas DataFrame)."""
+
 from __future__ import annotations
 
 import os
@@ -21,10 +22,18 @@ def load_study(study: Study | str | os.PathLike) -> Study:
     return study if isinstance(study, Study) else load_study_file(Path(study))
 
 
-def run_study(study: Study | str | os.PathLike, out: str | os.PathLike, *, executor: str = "local",
-              workers: int | None = None, threads: int | None = None, scheduler: str | None = None,
-              resume: bool = False, force: bool = False,
-              progress: bool | Callable[[str], None] = False) -> pd.DataFrame:
+def run_study(
+    study: Study | str | os.PathLike,
+    out: str | os.PathLike,
+    *,
+    executor: str = "local",
+    workers: int | None = None,
+    threads: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    progress: bool | Callable[[str], None] = False,
+) -> pd.DataFrame:
     """Run (or ``resume``) a study into ``out`` as ``pdfail study`` does and return its summary: the rows of
     ``out/summary.csv`` as a DataFrame, one per run, in the study's order.
 
@@ -39,6 +48,15 @@ def run_study(study: Study | str | os.PathLike, out: str | os.PathLike, *, execu
 
     s = load_study(study)
     say = stderr_progress if progress is True else (progress or None)
-    rows = run_study_folder(s, Path(out), executor=executor, workers=workers, scheduler=scheduler, resume=resume,
-                            threads=threads, force=force, progress=say)
+    rows = run_study_folder(
+        s,
+        Path(out),
+        executor=executor,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        threads=threads,
+        force=force,
+        progress=say,
+    )
     return summary_frame(s, rows)

@@ -4,6 +4,7 @@ Every check that needs the discretised body (empty body, empty node set, pre-cra
 unknown criterion, unstable dt) happens here, before anything is written; memory and time scale are checked
 before discretising (pdfail.case.limits).
 """
+
 from __future__ import annotations
 
 import math
@@ -67,8 +68,15 @@ class BuiltCase:
 
     def simulation(self) -> Simulation:
         extra = frozenset(self.cfg.output.fields)
-        sim = Simulation(self.model, self.loading, self.criterion, dt=self.dt, damping=self.cfg.damping,
-                         extra_fields=extra, protected=self.protected)
+        sim = Simulation(
+            self.model,
+            self.loading,
+            self.criterion,
+            dt=self.dt,
+            damping=self.cfg.damping,
+            extra_fields=extra,
+            protected=self.protected,
+        )
         sim.set_velocity(*self.initial_velocity)
         return sim
 
@@ -96,8 +104,15 @@ def _discretise(cfg: CaseCfg, shape: g.Shape, err: _Errors) -> Discretization:
         cracks.append(g.Segment(c.start[0], c.start[1], c.end[0], c.end[1]))
     dc = cfg.discretization
     try:
-        return discretize(shape, dc.spacing, dc.horizon, cfg.thickness, influence=dc.influence,
-                          volume_correction=dc.volume_correction, cracks=cracks)
+        return discretize(
+            shape,
+            dc.spacing,
+            dc.horizon,
+            cfg.thickness,
+            influence=dc.influence,
+            volume_correction=dc.volume_correction,
+            cracks=cracks,
+        )
     except PdfailError as exc:
         raise err("body" if "no node" in str(exc) else "discretization", str(exc)) from None
 
@@ -165,8 +180,9 @@ def criterion_context(disc: Discretization, material: Material) -> CriterionCont
     return CriterionContext(material, d.horizon, d.dx, d.thickness, d.influence, d.n_nodes, d.n_bonds, d.stencil)
 
 
-def make_criterion(name: str, params: dict, context: CriterionContext, *, file: str | None = None,
-                   field: str = "criterion") -> FailureCriterion:
+def make_criterion(
+    name: str, params: dict, context: CriterionContext, *, file: str | None = None, field: str = "criterion"
+) -> FailureCriterion:
     """Look up, validate and bind a criterion; errors name the file and ``field`` (``.name``, ``.params.*``)."""
     try:
         cls = get_criterion(name)
@@ -188,8 +204,11 @@ def _time_step(cfg: CaseCfg, model: Model, err: _Errors) -> tuple[float, float, 
     dt_stable = model.stable_dt()
     dt = tc.dt if tc.dt is not None else tc.safety * dt_stable
     if dt > dt_stable and not tc.allow_unstable_dt:
-        raise err("time.dt", f"dt {dt:.4g} s exceeds the stable estimate {dt_stable:.4g} s "
-                             "(set time.allow_unstable_dt: true to force it)")
+        raise err(
+            "time.dt",
+            f"dt {dt:.4g} s exceeds the stable estimate {dt_stable:.4g} s "
+            "(set time.allow_unstable_dt: true to force it)",
+        )
     check_dt(dt, given=tc.dt is not None, file=err.file)
     return dt, dt_stable, tc.step_count(dt)
 
@@ -220,14 +239,29 @@ def build_case(cfg: CaseCfg, *, file: str | None = None) -> BuiltCase:
     protected = _protected(cfg, disc.n_nodes, nodes)
     criterion = None
     if cfg.criterion is not None:
-        criterion = make_criterion(cfg.criterion.name, cfg.criterion.params, criterion_context(disc, material),
-                                   file=file)
+        criterion = make_criterion(
+            cfg.criterion.name, cfg.criterion.params, criterion_context(disc, material), file=file
+        )
     dt, dt_stable, n_steps = _time_step(cfg, model, err)
     end_time = cfg.time.end_time if cfg.time.end_time is not None else n_steps * dt
     if cfg.solver.type == "adr":
         n_steps = cfg.solver.load_steps
-    return BuiltCase(cfg, shape, disc, model, nodes.sets, loading, criterion, dt, dt_stable, n_steps, velocity,
-                     protected, end_time, _history_sets(cfg, nodes))
+    return BuiltCase(
+        cfg,
+        shape,
+        disc,
+        model,
+        nodes.sets,
+        loading,
+        criterion,
+        dt,
+        dt_stable,
+        n_steps,
+        velocity,
+        protected,
+        end_time,
+        _history_sets(cfg, nodes),
+    )
 
 
 def _history_sets(cfg: CaseCfg, nodes: _NodeSets) -> dict[str, np.ndarray]:

@@ -3,6 +3,7 @@
 Used by :mod:`pdfail.case.run` for faults in ``propose`` (the run so far is kept as well) and in ``bind`` (no
 simulation yet: the manifest holds the resolved case and the error).
 """
+
 from __future__ import annotations
 
 from pathlib import Path

@@ -13,6 +13,7 @@ interrupted or killed keeps every row recorded so far and never a half row (the 
 empty after each record). :meth:`HistoryWriter.close` fsyncs. ``append=True`` reopens an existing file of the
 same columns (a restart), dropping a trailing incomplete line and rows after the restart time.
 """
+
 from __future__ import annotations
 
 import csv
@@ -31,8 +32,14 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..config.case_file import CaseCfg
     from ..solver.simulation import Simulation
 
-ENERGY_COLUMNS = ("strain_energy_J", "kinetic_energy_J", "external_work_J", "damping_loss_J",
-                  "broken_bond_energy_J", "energy_residual_J")
+ENERGY_COLUMNS = (
+    "strain_energy_J",
+    "kinetic_energy_J",
+    "external_work_J",
+    "damping_loss_J",
+    "broken_bond_energy_J",
+    "energy_residual_J",
+)
 SET_FIELDS = ("ux_m", "uy_m", "fx_N", "fy_N")
 
 #: Default record interval in steps (``output.history_every``): the largest of this and steps / DEFAULT_ROWS.
@@ -66,8 +73,7 @@ class HistoryWriter:
     an :class:`EnergyLedger` to ``sim`` (if it has none), so create it before the first step.
     """
 
-    def __init__(self, path: str | Path | None, sim: Simulation, sets: dict[str, np.ndarray], *,
-                 append: bool = False):
+    def __init__(self, path: str | Path | None, sim: Simulation, sets: dict[str, np.ndarray], *, append: bool = False):
         self.ledger = EnergyLedger.attach(sim)
         self.sets = {k: np.asarray(v, np.int64) for k, v in sets.items()}
         self.columns = history_columns(list(self.sets))

@@ -12,6 +12,7 @@ sum_j V_j c / |xi| = 18 E / delta^2 with the bond micromodulus c = 9 E / (pi h d
 lies 10x outside :data:`DT_RANGE` is refused before discretising, and the exact dt is checked against
 :data:`DT_RANGE` once the model is built (:func:`check_dt`).
 """
+
 from __future__ import annotations
 
 import math
@@ -66,9 +67,13 @@ def check_memory(cfg: CaseCfg, *, file: str | None = None, available: int | None
     avail = available_bytes() if available is None else available
     if not math.isfinite(need) or (avail is not None and need > avail):
         have = "" if avail is None else f", {avail / 2**30:.1f} GiB available"
-        raise ConfigError(f"about {nodes:.3g} nodes and {bonds:.3g} bonds at dx = {cfg.discretization.spacing:.3g} m "
-                          f"and m = {cfg.discretization.m_ratio:.3g} need about {need / 2**30:.3g} GiB{have}; "
-                          "use a coarser dx or a smaller m", file=file, field="discretization")
+        raise ConfigError(
+            f"about {nodes:.3g} nodes and {bonds:.3g} bonds at dx = {cfg.discretization.spacing:.3g} m "
+            f"and m = {cfg.discretization.m_ratio:.3g} need about {need / 2**30:.3g} GiB{have}; "
+            "use a coarser dx or a smaller m",
+            file=file,
+            field="discretization",
+        )
 
 
 def check_time_scale(cfg: CaseCfg, *, file: str | None = None) -> None:
@@ -78,9 +83,13 @@ def check_time_scale(cfg: CaseCfg, *, file: str | None = None) -> None:
     dt = cfg.discretization.horizon / 3.0 * math.sqrt(ratio) if math.isfinite(ratio) else math.inf
     lo, hi = DT_RANGE
     if not (lo / 10 <= dt <= hi * 10):
-        raise ConfigError(f"E = {mat.E:.3g} Pa, rho = {mat.rho:.3g} kg/m^3 and horizon "
-                          f"{cfg.discretization.horizon:.3g} m give a stable time step of about {dt:.3g} s, outside "
-                          f"{lo:g}..{hi:g} s: check the units (SI: Pa, kg/m^3, m)", file=file, field="material")
+        raise ConfigError(
+            f"E = {mat.E:.3g} Pa, rho = {mat.rho:.3g} kg/m^3 and horizon "
+            f"{cfg.discretization.horizon:.3g} m give a stable time step of about {dt:.3g} s, outside "
+            f"{lo:g}..{hi:g} s: check the units (SI: Pa, kg/m^3, m)",
+            file=file,
+            field="material",
+        )
 
 
 def check_dt(dt: float, *, given: bool, file: str | None = None) -> None:
@@ -88,5 +97,8 @@ def check_dt(dt: float, *, given: bool, file: str | None = None) -> None:
     lo, hi = DT_RANGE
     if not (lo <= dt <= hi):
         what = "time.dt" if given else "the stable time step"
-        raise ConfigError(f"{what} {dt:.3g} s is outside {lo:g}..{hi:g} s: check the units (SI: Pa, kg/m^3, m, s)",
-                          file=file, field="time.dt" if given else "material")
+        raise ConfigError(
+            f"{what} {dt:.3g} s is outside {lo:g}..{hi:g} s: check the units (SI: Pa, kg/m^3, m, s)",
+            file=file,
+            field="time.dt" if given else "material",
+        )

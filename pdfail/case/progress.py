@@ -4,6 +4,7 @@ The bar shows steps done / planned, steps/s and the ETA (tqdm's own) and, refres
 the simulated time and the bond pairs broken so far. Modes: ``bar``, ``lines``, ``off``, and ``auto``
 (``bar`` when stderr is a terminal, else ``lines``).
 """
+
 from __future__ import annotations
 
 import sys
@@ -39,8 +40,7 @@ def _clock(s: float) -> str:
 class RunProgress:
     """Call :meth:`update` once per step (``Simulation.run(progress=...)``) and :meth:`close` at the end."""
 
-    def __init__(self, sim: Simulation, total: int, name: str, mode: bool | str | None = "auto",
-                 stream: Any = None):
+    def __init__(self, sim: Simulation, total: int, name: str, mode: bool | str | None = "auto", stream: Any = None):
         self.sim, self.total, self.name = sim, max(1, int(total)), name
         self.mode = resolve_mode(mode)
         self.stream = stream if stream is not None else sys.stderr
@@ -51,8 +51,15 @@ class RunProgress:
         if self.mode == "bar":
             from tqdm import tqdm
 
-            self.bar = tqdm(total=self.total, unit="step", desc=name, leave=False, mininterval=0.5,
-                            file=self.stream, dynamic_ncols=True)
+            self.bar = tqdm(
+                total=self.total,
+                unit="step",
+                desc=name,
+                leave=False,
+                mininterval=0.5,
+                file=self.stream,
+                dynamic_ncols=True,
+            )
 
     def update(self, n: int = 1) -> None:
         self.done += n
@@ -72,9 +79,11 @@ class RunProgress:
         el = time.monotonic() - self._t0
         rate = self.done / el if el > 0 else float("inf")
         eta = (self.total - self.done) / rate if rate > 0 and rate != float("inf") else 0.0
-        return (f"{self.name}: {100 * self.done // self.total:3d}% step {self.done}/{self.total}, "
-                f"t = {self.sim.time:.4g} s, {rate:.0f} steps/s, ETA {_clock(eta)}, "
-                f"{self.sim.broken_pairs} pairs broken")
+        return (
+            f"{self.name}: {100 * self.done // self.total:3d}% step {self.done}/{self.total}, "
+            f"t = {self.sim.time:.4g} s, {rate:.0f} steps/s, ETA {_clock(eta)}, "
+            f"{self.sim.broken_pairs} pairs broken"
+        )
 
     def close(self) -> None:
         if self.bar is not None:

@@ -10,6 +10,7 @@ the explicit solver's history, :mod:`pdfail.solver.observables`); then ``strain_
 grips that move rigidly), ``broken_bond_energy_J``, ``energy_residual_J`` (W - (U - U_0 + E_b)) and
 ``broken_pairs``. Kinetic energy and damping loss are those of fictitious dynamics and are left out.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -45,8 +46,12 @@ class LoadStepLog:
         self.sets = built.history_sets
         self.ledger = EnergyLedger.attach(sim)
         self.path = None if out is None else Path(out) / HISTORY
-        self.columns = ([*STEP_COLUMNS[:-1]] + [f"{name}.{q}" for name in self.sets for q in SET_FIELDS]
-                        + list(ENERGY_COLUMNS) + ["broken_pairs"])
+        self.columns = (
+            [*STEP_COLUMNS[:-1]]
+            + [f"{name}.{q}" for name in self.sets for q in SET_FIELDS]
+            + list(ENERGY_COLUMNS)
+            + ["broken_pairs"]
+        )
         self.rows: list[list[float]] = []
         # the previous row's set displacements and forces: at first the state the run starts from, at rest
         self._last = np.zeros((len(self.sets), 4))
@@ -82,7 +87,7 @@ class LoadStepLog:
         self.rows = [list(map(float, r)) for r in rows]
         if self.rows:
             k = len(STEP_COLUMNS) - 1
-            self._last = np.array(self.rows[-1][k:k + 4 * len(self.sets)], float).reshape(-1, 4)
+            self._last = np.array(self.rows[-1][k : k + 4 * len(self.sets)], float).reshape(-1, 4)
 
     def as_dict(self) -> dict[str, np.ndarray]:
         """The recorded rows as {column: array}."""

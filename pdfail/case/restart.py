@@ -7,6 +7,7 @@ resolved case. Nothing is random, so a restarted run is bit-identical to an unin
 refuses a checkpoint of a different case (hash) with a one-line error. The file is removed when the run
 completes.
 """
+
 from __future__ import annotations
 
 import json
@@ -41,8 +42,9 @@ class RunRecord:
     ledger: dict[str, float] | None = None
 
 
-def write_checkpoint(out: str | Path, config_hash: str, sim: Simulation, record: RunRecord,
-                     relax: Relaxation | None = None) -> Path:
+def write_checkpoint(
+    out: str | Path, config_hash: str, sim: Simulation, record: RunRecord, relax: Relaxation | None = None
+) -> Path:
     """Write ``out/checkpoint.npz`` atomically (see module doc)."""
     arrays = {f"sim.{k}": v for k, v in sim.state().items()}
     if sim.criterion is not None:
@@ -59,8 +61,13 @@ def write_checkpoint(out: str | Path, config_hash: str, sim: Simulation, record:
     arrays["snap_time"] = np.array([t for t, _ in record.snapshots])
     arrays["snap_damage"] = np.array([p for _, p in record.snapshots], np.float32).reshape(-1, n)
     arrays["snap_broken_pairs"] = np.array(record.broken, np.int64)
-    meta = {"format": FORMAT, "config_hash": config_hash, "step": sim.step_count, "time": sim.time,
-            "solver": "adr" if relax is not None else "explicit"}
+    meta = {
+        "format": FORMAT,
+        "config_hash": config_hash,
+        "step": sim.step_count,
+        "time": sim.time,
+        "solver": "adr" if relax is not None else "explicit",
+    }
     arrays["meta"] = np.array(json.dumps(meta))
     path = Path(out) / CHECKPOINT
     write_npz(path, **arrays)
@@ -78,8 +85,11 @@ def _load(out: str | Path, config_hash: str, *, meta_only: bool) -> dict[str, np
     except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
         raise ConfigError(f"unreadable checkpoint ({type(exc).__name__})", file=str(path)) from None
     if meta.get("config_hash") != config_hash:
-        raise ConfigError("the case differs from the one this checkpoint was written for (config hash); "
-                          "run without --restart to start over", file=str(path))
+        raise ConfigError(
+            "the case differs from the one this checkpoint was written for (config hash); "
+            "run without --restart to start over",
+            file=str(path),
+        )
     return arrays
 
 
@@ -100,8 +110,9 @@ def has_checkpoint(out: str | Path, config_hash: str) -> bool:
 
 def restore_checkpoint(arrays: dict[str, np.ndarray], sim: Simulation, relax: Relaxation | None = None) -> RunRecord:
     """Put the checkpoint's state back into ``sim`` (its criterion, ``relax``); returns what was recorded."""
+
     def part(prefix: str) -> dict[str, np.ndarray]:
-        return {k[len(prefix):]: v for k, v in arrays.items() if k.startswith(prefix)}
+        return {k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)}
 
     sim.restore(part("sim."))
     if sim.criterion is not None:

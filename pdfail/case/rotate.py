@@ -14,6 +14,7 @@ metrics of the rotations measures how much a criterion's crack follows the latti
   alone leaves the other free, which the solver (grid components only) can express at multiples of 90 deg
   only: any other angle is refused with a one-line error.
 """
+
 from __future__ import annotations
 
 import math
@@ -111,8 +112,14 @@ def _partner(bcs: list[dict[str, Any]], i: int) -> int | None:
     b = bcs[i]
     other = "y" if b["component"] == "x" else "x"
     for j, c in enumerate(bcs):
-        if (j != i and c.get("set") == b["set"] and c["type"] == b["type"] and c.get("component") == other
-                and c.get("function") == b.get("function") and c.get("direction_deg") is None):
+        if (
+            j != i
+            and c.get("set") == b["set"]
+            and c["type"] == b["type"]
+            and c.get("component") == other
+            and c.get("function") == b.get("function")
+            and c.get("direction_deg") is None
+        ):
             return j
     return None
 
@@ -130,17 +137,24 @@ def _motions(bcs: list[dict[str, Any]], r: Rotation, file: str | None) -> list[d
             if j is not None:  # two components of one motion: a vector
                 used.add(j)
                 vx, vy = (b["value"], bcs[j]["value"]) if b["component"] == "x" else (bcs[j]["value"], b["value"])
-                vec = {**b, "component": "both", "value": math.hypot(vx, vy),
-                       "direction_deg": math.degrees(math.atan2(vy, vx))}
+                vec = {
+                    **b,
+                    "component": "both",
+                    "value": math.hypot(vx, vy),
+                    "direction_deg": math.degrees(math.atan2(vy, vx)),
+                }
                 out.append(_vector(vec, r))
             elif r.quarter_turns is not None:
                 comp, value = _swap(b["component"], float(b.get("value", 0.0)), r)
                 out.append({**b, "component": comp, **({"value": value} if "value" in b else {})})
             else:
-                raise ConfigError(f"a {b['type']} on {b['component']} alone (the other component free) cannot be "
-                                  f"turned by {r.angle:g} deg: the solver prescribes x and y only; prescribe both "
-                                  "components or rotate by a multiple of 90 deg", file=file,
-                                  field=f"boundary_conditions.{i}")
+                raise ConfigError(
+                    f"a {b['type']} on {b['component']} alone (the other component free) cannot be "
+                    f"turned by {r.angle:g} deg: the solver prescribes x and y only; prescribe both "
+                    "components or rotate by a multiple of 90 deg",
+                    file=file,
+                    field=f"boundary_conditions.{i}",
+                )
         else:
             out.append(_vector(b, r))
     return out

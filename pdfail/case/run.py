@@ -7,6 +7,7 @@ has been fully built and checked, so bad input leaves nothing behind. Snapshots 
 interrupted or unstable run keeps them and its history. With ``output.checkpoint_every`` the run writes
 ``checkpoint.npz`` (:mod:`pdfail.case.restart`) and can be continued.
 """
+
 from __future__ import annotations
 
 import os
@@ -69,23 +70,43 @@ def prepare_output(out: str | Path) -> Path:
     try:
         os.rmdir(tempfile.mkdtemp(prefix=".pdfail-probe-", dir=probe))
     except OSError as exc:
-        raise ConfigError(f"output folder cannot be written: no new entry can be made in {probe} "
-                          f"({exc.strerror or exc})", file=str(out)) from None
+        raise ConfigError(
+            f"output folder cannot be written: no new entry can be made in {probe} ({exc.strerror or exc})",
+            file=str(out),
+        ) from None
     return out
 
 
-def _manifest(built: BuiltCase, file: str | None, resolved: dict[str, Any], chash: str,
-              extra: dict[str, Any] | None, history_every: int | None) -> dict[str, Any]:
+def _manifest(
+    built: BuiltCase,
+    file: str | None,
+    resolved: dict[str, Any],
+    chash: str,
+    extra: dict[str, Any] | None,
+    history_every: int | None,
+) -> dict[str, Any]:
     cfg = built.cfg
     return {
-        "case": cfg.name, "case_file": file, "resolved_config": resolved, "config_hash": chash,
-        "versions": versions(), "nodes": built.disc.n_nodes, "bonds": built.disc.n_bonds,
-        "dx": built.disc.dx, "horizon": built.disc.horizon, "m": built.disc.m_ratio,
-        "dt": built.dt, "dt_stable": built.dt_stable, "steps_planned": built.n_steps, "solver": cfg.solver.type,
-        "history_every": history_every, "history_sets": list(built.history_sets),
+        "case": cfg.name,
+        "case_file": file,
+        "resolved_config": resolved,
+        "config_hash": chash,
+        "versions": versions(),
+        "nodes": built.disc.n_nodes,
+        "bonds": built.disc.n_bonds,
+        "dx": built.disc.dx,
+        "horizon": built.disc.horizon,
+        "m": built.disc.m_ratio,
+        "dt": built.dt,
+        "dt_stable": built.dt_stable,
+        "steps_planned": built.n_steps,
+        "solver": cfg.solver.type,
+        "history_every": history_every,
+        "history_sets": list(built.history_sets),
         "criterion": cfg.criterion.name if cfg.criterion else None,
         "criterion_resolved": built.criterion.describe() if built.criterion else None,
-        "threads": _threads(), **(extra or {}),
+        "threads": _threads(),
+        **(extra or {}),
     }
 
 
@@ -93,8 +114,14 @@ class _CaseRun:
     """One run of a built case: the solver loop, snapshots, history, checkpoints and the files written as it
     goes."""
 
-    def __init__(self, built: BuiltCase, out: str | Path | None, extra: dict[str, Any] | None, file: str | None,
-                 on_record: Callable[[Simulation], None] | None):
+    def __init__(
+        self,
+        built: BuiltCase,
+        out: str | Path | None,
+        extra: dict[str, Any] | None,
+        file: str | None,
+        on_record: Callable[[Simulation], None] | None,
+    ):
         self.built, self.on_record = built, on_record
         self.out = None if out is None else Path(out)
         cfg = built.cfg
@@ -141,9 +168,15 @@ class _CaseRun:
     def write(self, status: str, error: str = "") -> None:
         sim = self.sim
         invalid = int((sim.stress_valid == 0).sum()) if sim.stress_valid is not None else None
-        self.manifest.update(status=status, error=error, steps=sim.step_count, time=sim.time,
-                             wall_s=round(time.perf_counter() - self.t_start, 3), broken_pairs=sim.broken_pairs,
-                             stress_invalid_nodes=invalid)
+        self.manifest.update(
+            status=status,
+            error=error,
+            steps=sim.step_count,
+            time=sim.time,
+            wall_s=round(time.perf_counter() - self.t_start, 3),
+            broken_pairs=sim.broken_pairs,
+            stress_invalid_nodes=invalid,
+        )
         if self.relax is not None:
             self.manifest["adr"] = self.relax.summary()
         if self.out is not None:
@@ -172,8 +205,9 @@ class _CaseRun:
         """Checkpoint every ``output.checkpoint_every`` steps (explicit) or load steps (adr)."""
         if self.out is not None and self.checkpoint_every and s.step_count % self.checkpoint_every == 0:
             ledger = s.ledger.totals() if s.ledger is not None else None
-            rec = RunRecord(self.shots.snaps, self.shots.broken, self.log.array() if self.log else None,
-                            self.shots.fields, ledger)
+            rec = RunRecord(
+                self.shots.snaps, self.shots.broken, self.log.array() if self.log else None, self.shots.fields, ledger
+            )
             write_checkpoint(self.out, self.chash, s, rec, self.relax)
 
     def on_load_step(self, step: LoadStep) -> None:
@@ -228,9 +262,16 @@ class _CaseRun:
         return RunOutcome(status, self.sim, self.built, self.manifest, error, sh.snaps, sh.broken, sh.fields, hist)
 
 
-def run_built(built: BuiltCase, out: str | Path | None, *, progress: bool | str | None = None,
-              file: str | None = None, extra_manifest: dict[str, Any] | None = None, restart: bool = False,
-              on_record: Callable[[Simulation], None] | None = None) -> RunOutcome:
+def run_built(
+    built: BuiltCase,
+    out: str | Path | None,
+    *,
+    progress: bool | str | None = None,
+    file: str | None = None,
+    extra_manifest: dict[str, Any] | None = None,
+    restart: bool = False,
+    on_record: Callable[[Simulation], None] | None = None,
+) -> RunOutcome:
     """Run a built case; write into ``out`` (if given) as snapshots and history rows are taken and at the end.
 
     ``progress``: see :func:`pdfail.case.progress.resolve_mode` (None: a bar on a terminal, else nothing).
@@ -250,9 +291,16 @@ def run_built(built: BuiltCase, out: str | Path | None, *, progress: bool | str 
     return run.outcome(status, error)
 
 
-def run_case(cfg: CaseCfg, out: str | Path | None, *, file: str | None = None, progress: bool | str | None = None,
-             extra_manifest: dict[str, Any] | None = None, restart: bool = False,
-             on_record: Callable[[Simulation], None] | None = None) -> RunOutcome:
+def run_case(
+    cfg: CaseCfg,
+    out: str | Path | None,
+    *,
+    file: str | None = None,
+    progress: bool | str | None = None,
+    extra_manifest: dict[str, Any] | None = None,
+    restart: bool = False,
+    on_record: Callable[[Simulation], None] | None = None,
+) -> RunOutcome:
     """Validate everything, then run and write. Nothing is written when the case is invalid; a fault in the
     criterion's code (:class:`pdfail.errors.CriterionFault`) writes error.txt and a ``failed`` manifest, then
     is raised.
@@ -265,13 +313,23 @@ def run_case(cfg: CaseCfg, out: str | Path | None, *, file: str | None = None, p
     except CriterionFault as fault:  # the plugin's bind failed: keep the error with the run
         if out is not None:
             resolved = cfg.model_dump(mode="json")
-            write_bind_failure(out, {"case": cfg.name, "case_file": file, "resolved_config": resolved,
-                                     "config_hash": config_hash(resolved), "versions": versions(),
-                                     "criterion": cfg.criterion.name if cfg.criterion else None,
-                                     **(extra_manifest or {})}, fault)
+            write_bind_failure(
+                out,
+                {
+                    "case": cfg.name,
+                    "case_file": file,
+                    "resolved_config": resolved,
+                    "config_hash": config_hash(resolved),
+                    "versions": versions(),
+                    "criterion": cfg.criterion.name if cfg.criterion else None,
+                    **(extra_manifest or {}),
+                },
+                fault,
+            )
         raise
-    return run_built(built, out, progress=progress, file=file, extra_manifest=extra_manifest, restart=restart,
-                     on_record=on_record)
+    return run_built(
+        built, out, progress=progress, file=file, extra_manifest=extra_manifest, restart=restart, on_record=on_record
+    )
 
 
 def _threads() -> int:

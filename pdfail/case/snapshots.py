@@ -5,6 +5,7 @@ node grid (:func:`grid_arrays`) and the snapshots: ``snap_time``, ``snap_damage`
 ``snap_broken_bonds`` (broken bonds per node) always; with ``output.vtu`` also ``snap_u``, ``snap_v`` and, with
 stress, ``snap_stress`` / ``snap_stress_valid``, each frame also written to the PVD series (:mod:`pdfail.io.vtu`).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -26,17 +27,29 @@ def grid_arrays(disc) -> dict[str, np.ndarray]:
     grid = np.asarray(disc.grid, np.int32)
     shape = grid.max(axis=0)[::-1] + 1 if len(grid) else np.zeros(2, np.int64)
     origin = disc.x[0] - (grid[0] + 0.5) * disc.dx if len(grid) else np.zeros(2)
-    return {"dx": np.array(float(disc.dx)), "grid": grid, "grid_shape": np.asarray(shape, np.int64),
-            "grid_origin": np.asarray(origin, float)}
+    return {
+        "dx": np.array(float(disc.dx)),
+        "grid": grid,
+        "grid_shape": np.asarray(shape, np.int64),
+        "grid_origin": np.asarray(origin, float),
+    }
 
 
-def result_arrays(sim: Simulation, snaps: list[tuple[float, np.ndarray]], broken: list[int],
-                  snap_fields: dict[str, list[np.ndarray]] | None = None) -> dict[str, np.ndarray]:
+def result_arrays(
+    sim: Simulation,
+    snaps: list[tuple[float, np.ndarray]],
+    broken: list[int],
+    snap_fields: dict[str, list[np.ndarray]] | None = None,
+) -> dict[str, np.ndarray]:
     """result.npz: the final state, the damage snapshots and the per-snapshot fields of :class:`Snapshots`."""
     d = sim.model.disc
     arrays = {
         **grid_arrays(d),
-        "x": d.x, "u": sim.u.T.copy(), "v": sim.v.T.copy(), "damage": sim.damage(), "time": np.array(sim.time),
+        "x": d.x,
+        "u": sim.u.T.copy(),
+        "v": sim.v.T.copy(),
+        "damage": sim.damage(),
+        "time": np.array(sim.time),
         "snap_time": np.array([t for t, _ in snaps]),
         "snap_damage": np.array([phi for _, phi in snaps], np.float32).reshape(len(snaps), d.n_nodes),
         "snap_broken_pairs": np.array(broken, np.int64),
@@ -86,12 +99,20 @@ class Snapshots:
         if self.series is not None and (k % self.vtu_every == 0 or last):
             from ..io.vtu import frame_data
 
-            self.series.add(sim.time, frame_data(phi, f["snap_broken_bonds"][-1], f["snap_u"][-1], f["snap_v"][-1],
-                                                 *((f["snap_stress"][-1], f["snap_stress_valid"][-1])
-                                                   if "snap_stress" in f else ())))
+            self.series.add(
+                sim.time,
+                frame_data(
+                    phi,
+                    f["snap_broken_bonds"][-1],
+                    f["snap_u"][-1],
+                    f["snap_v"][-1],
+                    *((f["snap_stress"][-1], f["snap_stress_valid"][-1]) if "snap_stress" in f else ()),
+                ),
+            )
 
-    def restore(self, snaps: list[tuple[float, np.ndarray]], broken: list[int],
-                fields: dict[str, list[np.ndarray]], out: Path) -> None:
+    def restore(
+        self, snaps: list[tuple[float, np.ndarray]], broken: list[int], fields: dict[str, list[np.ndarray]], out: Path
+    ) -> None:
         """Continue the record of a checkpoint (a restart): its snapshots, fields and ParaView frames so far."""
         self.snaps, self.broken = list(snaps), list(broken)
         for key in self.fields:
@@ -100,5 +121,4 @@ class Snapshots:
             from ..io.vtu import read_pvd
 
             t_end = snaps[-1][0] if snaps else 0.0
-            self.series.entries = [(t, str(p.relative_to(out))) for t, p in read_pvd(out / "result.pvd")
-                                   if t <= t_end]
+            self.series.entries = [(t, str(p.relative_to(out))) for t, p in read_pvd(out / "result.pvd") if t <= t_end]

@@ -1,4 +1,5 @@
 """``python -m pdfail.cli``: the same as the ``pdfail`` console script."""
+
 import sys
 
 from .main import main

@@ -1,6 +1,7 @@
 """``pdfail bench [--json] [--criterion NAME] [--case FILE] [--solver explicit|adr]``: the standard plate timed
 after a warm-up (pdfail.solver.bench), with the material, the criterion's resolved parameters and the time in
 ``propose``; ``--solver adr`` times relaxation iterations instead of explicit steps."""
+
 from __future__ import annotations
 
 import argparse
@@ -19,8 +20,9 @@ def _check_args(args: argparse.Namespace) -> dict | None:
         except ValueError as exc:
             raise ConfigError(f"invalid JSON: {exc}", file="--params") from None
         if not isinstance(params, dict):
-            raise ConfigError(f"must be a JSON object such as '{{\"G0\": 300}}', not {type(params).__name__}",
-                              file="--params")
+            raise ConfigError(
+                f"must be a JSON object such as '{{\"G0\": 300}}', not {type(params).__name__}", file="--params"
+            )
     if not (math.isfinite(args.m) and args.m >= 1):
         raise ConfigError(f"must be a finite number >= 1, not {args.m}", file="--m")
     for flag, value, low in (("--nodes", args.nodes, 64), ("--steps", args.steps, 1), ("--warmup", args.warmup, 0)):
@@ -31,8 +33,9 @@ def _check_args(args: argparse.Namespace) -> dict | None:
 
         most = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
         if not 1 <= args.threads <= most:
-            raise ConfigError(f"must be between 1 and {most} (numba's thread pool), not {args.threads}",
-                              file="--threads")
+            raise ConfigError(
+                f"must be between 1 and {most} (numba's thread pool), not {args.threads}", file="--threads"
+            )
     return params
 
 
@@ -53,27 +56,43 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
         cfg = load_case(args.case)
         material, thickness = cfg.material.to_material(), cfg.thickness
-    res = run_bench(nodes=args.nodes, m=args.m, steps=args.steps, warmup=args.warmup, criterion=crit,
-                    params=params, threads=args.threads, material=material, thickness=thickness, solver=args.solver,
-                    history_every=args.history_every)
+    res = run_bench(
+        nodes=args.nodes,
+        m=args.m,
+        steps=args.steps,
+        warmup=args.warmup,
+        criterion=crit,
+        params=params,
+        threads=args.threads,
+        material=material,
+        thickness=thickness,
+        solver=args.solver,
+        history_every=args.history_every,
+    )
     res["case_file"] = args.case
     if args.json:
         print(json.dumps(res))
         return 0
     what = "adr iterations" if res["solver"] == "adr" else "steps"
-    print(f"{res['nodes']} nodes, {res['bonds']} directed bonds, {res['steps']} {what} in {res['seconds']:.3f} s "
-          f"on {res['threads']} threads ({res['criterion']}): "
-          f"{res['bond_updates_per_s'] / 1e6:.1f} M bond-updates/s, {res['bytes_per_bond']:.1f} B/bond")
+    print(
+        f"{res['nodes']} nodes, {res['bonds']} directed bonds, {res['steps']} {what} in {res['seconds']:.3f} s "
+        f"on {res['threads']} threads ({res['criterion']}): "
+        f"{res['bond_updates_per_s'] / 1e6:.1f} M bond-updates/s, {res['bytes_per_bond']:.1f} B/bond"
+    )
     print(_material_line(res["material"], res["thickness"]) + (f" (from {args.case})" if args.case else ""))
     if crit is not None:
         share = res["propose_s_per_step"] / res["step_s"]
         print(f"{crit}: {json.dumps(res['params'])}")
-        print(f"per step: {res['step_s'] * 1e3:.2f} ms, of which propose {res['propose_s_per_step'] * 1e3:.2f} ms "
-              f"({100 * share:.0f} %); {res['broken_pairs']} pairs broken")
+        print(
+            f"per step: {res['step_s'] * 1e3:.2f} ms, of which propose {res['propose_s_per_step'] * 1e3:.2f} ms "
+            f"({100 * share:.0f} %); {res['broken_pairs']} pairs broken"
+        )
     if args.history_every:
-        print(f"history every {args.history_every} steps: {res['history_cost_pct']:.2f} % of a step (ledger "
-              f"{res['ledger_overhead_pct']:+.2f} %, median of {res['steps'] // 2} alternate steps each; row "
-              f"{res['row_s'] * 1e3:.1f} ms = {res['row_s'] / res['step_s']:.2f} steps, median of {res['rows']})")
+        print(
+            f"history every {args.history_every} steps: {res['history_cost_pct']:.2f} % of a step (ledger "
+            f"{res['ledger_overhead_pct']:+.2f} %, median of {res['steps'] // 2} alternate steps each; row "
+            f"{res['row_s'] * 1e3:.1f} ms = {res['row_s'] / res['step_s']:.2f} steps, median of {res['rows']})"
+        )
     return 0
 
 
@@ -87,11 +106,24 @@ def add_bench_command(subparsers) -> None:
     b.add_argument("--m", type=float, default=4.0)
     b.add_argument("--steps", type=int, default=200)
     b.add_argument("--warmup", type=int, default=20)
-    b.add_argument("--threads", type=int, default=None,
-                   help="numba threads (default: NUMBA_NUM_THREADS, else the cores not busy with other processes)")
-    b.add_argument("--solver", choices=["explicit", "adr"], default="explicit",
-                   help="time explicit steps (default) or adaptive dynamic relaxation iterations")
-    b.add_argument("--history-every", type=int, default=0, metavar="N",
-                   help="measure history.csv's cost: blocks of N steps alternately without and with history, "
-                        "a row per block (default 0: no history)")
+    b.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        help="numba threads (default: NUMBA_NUM_THREADS, else the cores not busy with other processes)",
+    )
+    b.add_argument(
+        "--solver",
+        choices=["explicit", "adr"],
+        default="explicit",
+        help="time explicit steps (default) or adaptive dynamic relaxation iterations",
+    )
+    b.add_argument(
+        "--history-every",
+        type=int,
+        default=0,
+        metavar="N",
+        help="measure history.csv's cost: blocks of N steps alternately without and with history, "
+        "a row per block (default 0: no history)",
+    )
     b.set_defaults(func=_cmd_bench)

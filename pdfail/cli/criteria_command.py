@@ -1,5 +1,6 @@
 """``pdfail criteria [--json]``: the registered failure criteria, their summaries and parameters, and the
 plugins or criteria that are unavailable (failed to load, invalid, duplicate names) with the reason."""
+
 from __future__ import annotations
 
 import argparse
@@ -11,11 +12,29 @@ def _cmd_criteria(args: argparse.Namespace) -> int:
 
     reg = load_criteria()
     if args.json:
-        out = [{"name": n, "available": True, "summary": c.summary, "needs": sorted(c.needs),
-                "params": c.params_schema(), "module": c.__module__, "strength": c.strength} for n, c in reg.items()]
-        out += [{"name": ", ".join(u.criteria) or None, "available": False, "plugins": list(u.plugins),
-                 "entry_points": list(u.entry_points), "reason": u.reason, "message": u.message()}
-                for u in reg.unavailable]
+        out = [
+            {
+                "name": n,
+                "available": True,
+                "summary": c.summary,
+                "needs": sorted(c.needs),
+                "params": c.params_schema(),
+                "module": c.__module__,
+                "strength": c.strength,
+            }
+            for n, c in reg.items()
+        ]
+        out += [
+            {
+                "name": ", ".join(u.criteria) or None,
+                "available": False,
+                "plugins": list(u.plugins),
+                "entry_points": list(u.entry_points),
+                "reason": u.reason,
+                "message": u.message(),
+            }
+            for u in reg.unavailable
+        ]
         print(json.dumps(out, indent=2))
         return 0
     for name, cls in reg.items():
@@ -30,7 +49,10 @@ def _cmd_criteria(args: argparse.Namespace) -> int:
 
 def add_criteria_command(subparsers) -> None:
     c = subparsers.add_parser("criteria", help="list the registered failure criteria (and unavailable plugins)")
-    c.add_argument("--json", action="store_true",
-                   help="print a JSON list with name, available, summary, params (JSON schema), strength; unavailable "
-                        "entries give plugins, entry_points and the reason")
+    c.add_argument(
+        "--json",
+        action="store_true",
+        help="print a JSON list with name, available, summary, params (JSON schema), strength; unavailable "
+        "entries give plugins, entry_points and the reason",
+    )
     c.set_defaults(func=_cmd_criteria)

@@ -5,6 +5,7 @@
 load-displacement observable and a history.csv, load_displacement.png. The case is the run's own (the
 manifest's resolved configuration). Bad input is a one-line error, exit code 2, and nothing is written.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,8 +46,10 @@ def _figures(run_dir, res) -> None:
         if p is not None:
             print(p)
     if observable is None:
-        print("no load-displacement observable in the case (output.load): load_displacement.png not drawn",
-              file=sys.stderr)
+        print(
+            "no load-displacement observable in the case (output.load): load_displacement.png not drawn",
+            file=sys.stderr,
+        )
 
 
 def add_export_command(subparsers) -> None:

@@ -6,6 +6,7 @@ Bad input never gives a traceback: a one-line ``pdfail: error: ...`` and an exit
 0 ok, 2 bad input, 3 unstable run, 4 criterion fault, 5 a study with failed or unstable runs, 130 interrupted
 (Ctrl-C, SIGTERM or SIGHUP: :mod:`pdfail.interrupts`).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -36,8 +37,16 @@ class OneLineParser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="pdfail", description="2D state-based peridynamics failure-criterion studies")
     sub = p.add_subparsers(dest="command", required=True)
-    for add in (add_criteria_command, add_catalogue_commands, add_run_command, add_study_command, add_path_command,
-                add_export_command, add_bench_command, add_schema_command):
+    for add in (
+        add_criteria_command,
+        add_catalogue_commands,
+        add_run_command,
+        add_study_command,
+        add_path_command,
+        add_export_command,
+        add_bench_command,
+        add_schema_command,
+    ):
         add(sub)
     return p
 

@@ -8,6 +8,7 @@ is the run's own (the resolved configuration in its manifest.json); a ``--case``
 of the final damage (``analysis_time_s`` in the metrics). Bad input (missing file, another case, bad reference,
 threshold outside (0, 1), a time outside the run, a damaged result.npz) is a one-line error, exit code 2.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,8 +39,12 @@ def _run_case(run_dir: str, case_file: str | Path | None):
     if config_hash(mine) != stored:
         keys = sorted(k for k in set(mine) | set(resolved) if mine.get(k) != resolved.get(k))
         differ = f" (differs in: {', '.join(keys)})" if keys else ""
-        raise ConfigError(f"is not the case of run {run_dir}: its config hash differs from the manifest's{differ}; "
-                          "omit --case to use the run's own", file=case_file, field="--case")
+        raise ConfigError(
+            f"is not the case of run {run_dir}: its config hash differs from the manifest's{differ}; "
+            "omit --case to use the run's own",
+            file=case_file,
+            field="--case",
+        )
     return cfg
 
 
@@ -78,8 +83,11 @@ def _time(text: str | None) -> float | None:
 def add_path_command(subparsers) -> None:
     p = subparsers.add_parser("path", help="extract the crack path of a run and compare it with a reference")
     p.add_argument("run_dir", help="a run folder holding result.npz and manifest.json")
-    p.add_argument("--case", help="the case the run was made from, a file or a shipped name (checked against the "
-                                  "run's manifest; default: the manifest's resolved case)")
+    p.add_argument(
+        "--case",
+        help="the case the run was made from, a file or a shipped name (checked against the "
+        "run's manifest; default: the manifest's resolved case)",
+    )
     p.add_argument("--reference", help="a reference-path YAML file, or a shipped reference's name")
     p.add_argument("--threshold", default="0.35", help="damage threshold in (0, 1), default 0.35")
     p.add_argument("--time", help="analyse the damage snapshot nearest this time (s) instead of the end")

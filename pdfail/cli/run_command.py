@@ -4,6 +4,7 @@
 CASE is a case file or the name of a shipped case (``pdfail cases``). ``--restart`` continues from the folder's
 checkpoint (``output.checkpoint_every``; docs/quasi-static.md), refused for a checkpoint of another case.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,12 +23,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     path = resolve(args.case, "case")
     cfg = load_case(path)
-    outcome = run_case(cfg, args.out, file=str(path), restart=args.restart,
-                       progress="off" if args.quiet else "auto")
+    outcome = run_case(cfg, args.out, file=str(path), restart=args.restart, progress="off" if args.quiet else "auto")
     m = outcome.manifest
-    msg = (f"{cfg.name}: {m['status']} - {m['nodes']} nodes, {m['bonds']} bonds, {m['steps']} "
-           f"{'load steps' if m.get('solver') == 'adr' else 'steps'}, "
-           f"{m['broken_pairs']} pairs broken, {m['wall_s']:.1f} s on {m['threads']} threads -> {args.out}")
+    msg = (
+        f"{cfg.name}: {m['status']} - {m['nodes']} nodes, {m['bonds']} bonds, {m['steps']} "
+        f"{'load steps' if m.get('solver') == 'adr' else 'steps'}, "
+        f"{m['broken_pairs']} pairs broken, {m['wall_s']:.1f} s on {m['threads']} threads -> {args.out}"
+    )
     print(msg)
     if outcome.status == "unstable":
         print(f"pdfail: error: {outcome.error}", file=sys.stderr)
@@ -42,11 +44,17 @@ def add_run_command(subparsers) -> None:
     r = subparsers.add_parser("run", help="run one simulation from a case file or a shipped case name")
     r.add_argument("case", help="a case YAML file, or the name of a shipped case (pdfail cases)")
     r.add_argument("--out", required=True, help="output folder (result.npz, manifest.json)")
-    r.add_argument("--threads", type=positive,
-                   help="numba threads (default: NUMBA_NUM_THREADS when set, else the cores not busy with other "
-                        "processes)")
-    r.add_argument("--restart", action="store_true",
-                   help="continue from the checkpoint in --out (written with output.checkpoint_every)")
-    r.add_argument("--quiet", action="store_true",
-                   help="no progress (default: a bar on a terminal, a line every 10 %% otherwise)")
+    r.add_argument(
+        "--threads",
+        type=positive,
+        help="numba threads (default: NUMBA_NUM_THREADS when set, else the cores not busy with other processes)",
+    )
+    r.add_argument(
+        "--restart",
+        action="store_true",
+        help="continue from the checkpoint in --out (written with output.checkpoint_every)",
+    )
+    r.add_argument(
+        "--quiet", action="store_true", help="no progress (default: a bar on a terminal, a line every 10 %% otherwise)"
+    )
     r.set_defaults(func=_cmd_run)

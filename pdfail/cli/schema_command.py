@@ -2,6 +2,7 @@
 
 Every field carries a description with its unit (docs/formats.md explains each key in prose).
 """
+
 from __future__ import annotations
 
 import argparse

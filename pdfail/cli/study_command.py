@@ -2,6 +2,7 @@
 
 STUDY is a study file or the name of a shipped study (``pdfail studies``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,13 +35,18 @@ def _cmd_study(args) -> int:
         crits = [s.criterion if s.label == s.criterion else f"{s.criterion}[{s.label}]" for s in study.runs]
         cw = max(map(len, crits))
         for s, crit in zip(study.runs, crits, strict=True):
-            print(f"{s.case:<{width}}  {crit:<{cw}}  delta={s.horizon * 1e3:g} mm  m={s.m:g}  "
-                  f"dx={s.dx * 1e3:.4g} mm  ({s.sweep})  {s.run_id}")
+            print(
+                f"{s.case:<{width}}  {crit:<{cw}}  delta={s.horizon * 1e3:g} mm  m={s.m:g}  "
+                f"dx={s.dx * 1e3:.4g} mm  ({s.sweep})  {s.run_id}"
+            )
         print(f"{len(study.runs)} runs", file=sys.stderr)
         if study.calibration:  # fitted first (pdfail.study.calibration): criteria x resolutions
             fits = sum(j.strength is not None for j in study.calibration)
-            print(f"first {fits} calibration fits (criterion x resolution, at most "
-                  f"{study.calibration[0].max_runs} runs each)", file=sys.stderr)
+            print(
+                f"first {fits} calibration fits (criterion x resolution, at most "
+                f"{study.calibration[0].max_runs} runs each)",
+                file=sys.stderr,
+            )
         return 0
     if args.out is None:
         raise PdfailError("--out DIR is required (unless --list)")
@@ -48,31 +54,60 @@ def _cmd_study(args) -> int:
         raise PdfailError("--out: the output folder name is empty")
     from ..study.runner import run_study
 
-    rows = run_study(study, args.out, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
-                     resume=args.resume, threads=args.threads, force=args.force)
+    rows = run_study(
+        study,
+        args.out,
+        executor=args.executor,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        resume=args.resume,
+        threads=args.threads,
+        force=args.force,
+    )
     statuses = [r["status"] for r in rows.values()]
     ok, failed, unstable = statuses.count("ok"), statuses.count("failed"), statuses.count("unstable")
-    print(f"{study.cfg.name}: {ok} of {len(statuses)} runs ok, {failed} failed, {unstable} unstable "
-          f"-> {args.out}/report.md")
+    print(
+        f"{study.cfg.name}: {ok} of {len(statuses)} runs ok, {failed} failed, {unstable} unstable "
+        f"-> {args.out}/report.md"
+    )
     return STUDY_NOT_OK if failed or unstable else 0
 
 
 def add_study_command(subparsers) -> None:
-    s = subparsers.add_parser("study", help="compare criteria x cases x (delta, m) from a study file",
-                              description="Run a study: summary.csv, comparison.csv, figures and report.md in --out.")
+    s = subparsers.add_parser(
+        "study",
+        help="compare criteria x cases x (delta, m) from a study file",
+        description="Run a study: summary.csv, comparison.csv, figures and report.md in --out.",
+    )
     s.add_argument("study", help="a study YAML file, or the name of a shipped study (pdfail studies)")
     s.add_argument("--out", help="output folder")
-    s.add_argument("--executor", choices=("local", "dask"), default="local",
-                   help="local: a process pool on this machine (default); dask: dask.distributed")
-    s.add_argument("--workers", type=positive,
-                   help="parallel runs (default: cores // threads, or one per core when no thread count is given)")
-    s.add_argument("--threads", type=positive,
-                   help="numba threads per worker (default: NUMBA_NUM_THREADS when set, else the free cores "
-                        "// workers; 1 per task on a Dask worker)")
+    s.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default="local",
+        help="local: a process pool on this machine (default); dask: dask.distributed",
+    )
+    s.add_argument(
+        "--workers",
+        type=positive,
+        help="parallel runs (default: cores // threads, or one per core when no thread count is given)",
+    )
+    s.add_argument(
+        "--threads",
+        type=positive,
+        help="numba threads per worker (default: NUMBA_NUM_THREADS when set, else the free cores "
+        "// workers; 1 per task on a Dask worker)",
+    )
     s.add_argument("--scheduler", help="dask scheduler address, e.g. tcp://host:8786 (default: a LocalCluster)")
-    s.add_argument("--resume", action="store_true",
-                   help="skip runs whose manifest matches the resolved configuration; rerun failed ones")
-    s.add_argument("--force", action="store_true",
-                   help="write into a folder that holds another study's outputs (refused without it)")
+    s.add_argument(
+        "--resume",
+        action="store_true",
+        help="skip runs whose manifest matches the resolved configuration; rerun failed ones",
+    )
+    s.add_argument(
+        "--force",
+        action="store_true",
+        help="write into a folder that holds another study's outputs (refused without it)",
+    )
     s.add_argument("--list", action="store_true", help="print the expanded runs and run nothing")
     s.set_defaults(func=_cmd_study)

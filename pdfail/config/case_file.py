@@ -5,6 +5,7 @@ strings as numbers, every float finite); errors become one-line ``file: field.pa
 field carries a description (with its unit): ``pdfail schema case`` prints the JSON Schema, docs/formats.md
 documents each key.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -32,12 +33,15 @@ class MaterialCfg(Strict):
     nu: Finite = Field(gt=-1.0, lt=0.5, description="Poisson's ratio (-1 < nu < 0.5), dimensionless")
     rho: PositiveFinite = Field(description="mass density, kg/m^3")
     plane: Literal["stress", "strain"] = Field("stress", description="2D idealisation: plane stress or plane strain")
-    G0: PositiveFinite | None = Field(None, description="mode-I fracture energy, J/m^2 (default of critical_stretch "
-                                                        "and energy)")
-    sigma_t: PositiveFinite | None = Field(None, description="tensile strength, Pa (default of mnsc, mises; tresca "
-                                                             "uses sigma_t/2)")
-    sigma_c: PositiveFinite | None = Field(None, description="compressive strength (magnitude), Pa (mnsc's "
-                                                             "compressive check)")
+    G0: PositiveFinite | None = Field(
+        None, description="mode-I fracture energy, J/m^2 (default of critical_stretch and energy)"
+    )
+    sigma_t: PositiveFinite | None = Field(
+        None, description="tensile strength, Pa (default of mnsc, mises; tresca uses sigma_t/2)"
+    )
+    sigma_c: PositiveFinite | None = Field(
+        None, description="compressive strength (magnitude), Pa (mnsc's compressive check)"
+    )
 
     def to_material(self) -> Material:
         return Material(self.E, self.nu, self.rho, self.plane, self.G0, self.sigma_t, self.sigma_c)
@@ -72,8 +76,11 @@ class HalfDiscCfg(Strict):
     type: Literal["half_disc"] = Field(description="shape kind")
     center: Vec2 = Field(description="centre of the full disc (mid-point of the flat edge) [x, y], m")
     radius: PositiveFinite = Field(description="radius, m")
-    angle_deg: Finite = Field(90.0, description="direction from the centre to the middle of the curved side, "
-                                                "degrees counter-clockwise from +x; 90 = upper half")
+    angle_deg: Finite = Field(
+        90.0,
+        description="direction from the centre to the middle of the curved side, "
+        "degrees counter-clockwise from +x; 90 = upper half",
+    )
 
 
 class PolygonCfg(Strict):
@@ -98,8 +105,9 @@ class DifferenceCfg(Strict):
     minus: list[ShapeCfg] = Field(min_length=1, description="the shapes removed (at least 1)")
 
 
-ShapeCfg = Annotated[RectangleCfg | CircleCfg | HalfDiscCfg | PolygonCfg | UnionCfg | DifferenceCfg,
-                     Field(discriminator="type")]
+ShapeCfg = Annotated[
+    RectangleCfg | CircleCfg | HalfDiscCfg | PolygonCfg | UnionCfg | DifferenceCfg, Field(discriminator="type")
+]
 UnionCfg.model_rebuild()
 DifferenceCfg.model_rebuild()
 
@@ -160,9 +168,11 @@ class DiscretizationCfg(Strict):
     m: Finite | None = Field(None, description="m-ratio delta/dx, dimensionless (give m or dx)")
     dx: Finite | None = Field(None, description="grid spacing, m (give m or dx)")
     influence: Literal["one", "inverse_length"] = Field(
-        "one", description="influence function omega(|xi|): 1, or delta/|xi|")
+        "one", description="influence function omega(|xi|): 1, or delta/|xi|"
+    )
     volume_correction: Literal["none", "partial_area"] = Field(
-        "partial_area", description="partial-area volume of the bonds near the horizon's edge, or none")
+        "partial_area", description="partial-area volume of the bonds near the horizon's edge, or none"
+    )
     surface_correction: Flag = Field(False, description="scale bond stiffness near free surfaces (true/false)")
 
     @model_validator(mode="after")
@@ -194,10 +204,13 @@ class TimeFunctionCfg(Strict):
     """f(t), the factor of a prescribed value: constant 1, a linear ramp to 1, or a table."""
 
     type: Literal["constant", "ramp", "table"] = Field(
-        "constant", description="constant (f = 1), ramp (f = min(t/t_ramp, 1)) or table (piecewise linear)")
+        "constant", description="constant (f = 1), ramp (f = min(t/t_ramp, 1)) or table (piecewise linear)"
+    )
     t_ramp: PositiveFinite | None = Field(None, description="ramp duration, s (type ramp)")
-    points: list[Vec2] | None = Field(None, description="[[t, f], ...] with increasing t, s and dimensionless "
-                                                        "(type table; held constant beyond its ends)")
+    points: list[Vec2] | None = Field(
+        None,
+        description="[[t, f], ...] with increasing t, s and dimensionless (type table; held constant beyond its ends)",
+    )
 
     @model_validator(mode="after")
     def _complete(self):
@@ -226,9 +239,12 @@ class TimedSetCfg(Strict):
 
     set: str = Field(description="name of a node set (node_sets)")
     component: Component = Field(description="x, y or both")
-    direction_deg: Finite | None = Field(None, description="with component both: the vector value (cos, sin) of "
-                                                           "this direction, degrees counter-clockwise from +x "
-                                                           "(default: value on each component)")
+    direction_deg: Finite | None = Field(
+        None,
+        description="with component both: the vector value (cos, sin) of "
+        "this direction, degrees counter-clockwise from +x "
+        "(default: value on each component)",
+    )
     function: TimeFunctionCfg = Field(TimeFunctionCfg(), description="time function f(t) (default: constant 1)")
 
     _direction = model_validator(mode="after")(_check_direction)
@@ -284,8 +300,11 @@ class InitialVelocityCfg(Strict):
     set: str = Field(description="name of a node set (node_sets)")
     component: Component = Field(description="x, y or both")
     value: Finite = Field(description="initial velocity, m/s")
-    direction_deg: Finite | None = Field(None, description="with component both: the velocity value (cos, sin) of "
-                                                           "this direction, degrees counter-clockwise from +x")
+    direction_deg: Finite | None = Field(
+        None,
+        description="with component both: the velocity value (cos, sin) of "
+        "this direction, degrees counter-clockwise from +x",
+    )
 
     _direction = model_validator(mode="after")(_check_direction)
 
@@ -318,8 +337,9 @@ class CriterionCfg(Strict):
     """The failure criterion of the run (``pdfail criteria`` lists them with their parameters)."""
 
     name: str = Field(description="registered criterion name, e.g. critical_stretch, mnsc")
-    params: dict[str, Any] = Field(default_factory=dict, description="the criterion's parameters (its own "
-                                                                     "schema: pdfail criteria --json)")
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="the criterion's parameters (its own schema: pdfail criteria --json)"
+    )
 
 
 class LoadObservableCfg(Strict):
@@ -333,21 +353,31 @@ class OutputCfg(Strict):
     """What the run folder keeps besides the final state."""
 
     snapshots: PositiveCount = Field(10, description="damage snapshots kept in result.npz (evenly spaced in steps)")
-    fields: list[Literal["stress"]] = Field(default_factory=list, description="extra fields computed and saved: "
-                                                                              "stress")
+    fields: list[Literal["stress"]] = Field(default_factory=list, description="extra fields computed and saved: stress")
     checkpoint_every: PositiveCount | None = Field(
-        None, description="write checkpoint.npz every this many steps (explicit solver) or converged load steps "
-                          "(adr solver), for pdfail run --restart; none: no checkpoint (docs/quasi-static.md)")
+        None,
+        description="write checkpoint.npz every this many steps (explicit solver) or converged load steps "
+        "(adr solver), for pdfail run --restart; none: no checkpoint (docs/quasi-static.md)",
+    )
     # history, load-displacement and ParaView output (docs/outputs.md)
-    history: list[str] = Field(default_factory=list, description=(
-        "extra node sets in history.csv (sets with a boundary condition or a load are always there)"))
-    history_every: PositiveCount | None = Field(None, description=(
-        "steps between history.csv rows; default max(50, steps / 5000)"))
-    load: LoadObservableCfg | None = Field(None, description=(
-        "the set and component of the load-displacement curve (peak force in studies); default: the first "
-        "boundary condition with a non-zero prescribed motion"))
-    vtu: Flag | PositiveCount = Field(False, description=(
-        "ParaView output (vtu/ folder, result.pvd): true = a frame at every snapshot, N = at every N-th"))
+    history: list[str] = Field(
+        default_factory=list,
+        description=("extra node sets in history.csv (sets with a boundary condition or a load are always there)"),
+    )
+    history_every: PositiveCount | None = Field(
+        None, description=("steps between history.csv rows; default max(50, steps / 5000)")
+    )
+    load: LoadObservableCfg | None = Field(
+        None,
+        description=(
+            "the set and component of the load-displacement curve (peak force in studies); default: the first "
+            "boundary condition with a non-zero prescribed motion"
+        ),
+    )
+    vtu: Flag | PositiveCount = Field(
+        False,
+        description=("ParaView output (vtu/ folder, result.pvd): true = a frame at every snapshot, N = at every N-th"),
+    )
 
 
 # ---------------------------------------------------------------- solver (docs/quasi-static.md)
@@ -362,14 +392,20 @@ class ADRSolverCfg(Strict):
 
     type: Literal["adr"] = Field(description="adaptive dynamic relaxation, displacement-controlled load steps")
     load_steps: PositiveCount = Field(
-        description="load steps N (dimensionless): step k holds the boundary motion of time k end_time / N")
+        description="load steps N (dimensionless): step k holds the boundary motion of time k end_time / N"
+    )
     tolerance: PositiveFinite = Field(
-        1e-4, lt=1.0, description="converged when ||L + b|| over the free degrees of freedom <= tolerance x "
-                                  "||external forces and reactions|| (dimensionless)")
+        1e-4,
+        lt=1.0,
+        description="converged when ||L + b|| over the free degrees of freedom <= tolerance x "
+        "||external forces and reactions|| (dimensionless)",
+    )
     max_iterations: PositiveCount = Field(
-        100_000, description="ADR iterations allowed per equilibrium solve (dimensionless); more is an error")
+        100_000, description="ADR iterations allowed per equilibrium solve (dimensionless); more is an error"
+    )
     max_reequilibrations: PositiveCount = Field(
-        50, description="times one load step may break bonds and re-equilibrate (dimensionless)")
+        50, description="times one load step may break bonds and re-equilibrate (dimensionless)"
+    )
 
 
 SolverCfg = Annotated[ExplicitSolverCfg | ADRSolverCfg, Field(discriminator="type")]
@@ -381,25 +417,28 @@ class CaseCfg(Strict):
     name: str = Field(description="case name (run folder and table label)")
     description: str = Field("", description="one line shown in listings")
     material: MaterialCfg = Field(description="the material")
-    thickness: PositiveFinite = Field(ge=THICKNESS_RANGE[0], le=THICKNESS_RANGE[1],
-                                      description="out-of-plane thickness h, m (node volume dx^2 h)")
+    thickness: PositiveFinite = Field(
+        ge=THICKNESS_RANGE[0], le=THICKNESS_RANGE[1], description="out-of-plane thickness h, m (node volume dx^2 h)"
+    )
     body: ShapeCfg = Field(description="the body's shape (rectangle, circle, half_disc, polygon, union, difference)")
     discretization: DiscretizationCfg = Field(description="grid spacing and horizon")
-    node_sets: dict[str, NodeSetCfg] = Field(default_factory=dict, description="named node selections used by "
-                                                                               "conditions and loads")
+    node_sets: dict[str, NodeSetCfg] = Field(
+        default_factory=dict, description="named node selections used by conditions and loads"
+    )
     precracks: list[SegmentCfg] = Field(default_factory=list, description="straight pre-cracks (bonds cut at t = 0)")
-    boundary_conditions: list[BoundaryConditionCfg] = Field(default_factory=list,
-                                                            description="prescribed motions and supports")
+    boundary_conditions: list[BoundaryConditionCfg] = Field(
+        default_factory=list, description="prescribed motions and supports"
+    )
     loads: list[LoadCfg] = Field(default_factory=list, description="body forces and edge tractions")
     initial_conditions: list[InitialVelocityCfg] = Field(default_factory=list, description="initial velocities")
-    no_fail: list[str] = Field(default_factory=list,
-                               description="node sets whose bonds never break (grips, supports, load points)")
+    no_fail: list[str] = Field(
+        default_factory=list, description="node sets whose bonds never break (grips, supports, load points)"
+    )
     damping: NonNegativeFinite = Field(0.0, description="mass-proportional damping coefficient, 1/s")
     time: TimeCfg = Field(description="run length and time step")
     criterion: CriterionCfg | None = Field(None, description="failure criterion (none: elastic run)")
     output: OutputCfg = Field(OutputCfg(), description="snapshots and extra fields")
     solver: SolverCfg = Field(ExplicitSolverCfg(), description="explicit dynamics (default) or quasi-static adr")
-
 
 
 def parse_case(data: Any, *, file: str | None = None) -> CaseCfg:

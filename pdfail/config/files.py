@@ -4,6 +4,7 @@ Files are read with :class:`pdfail.config.yaml_loader.StrictYAMLLoader` (YAML 1.
 keys, bounded nesting) after a size check: a file over :data:`MAX_YAML_BYTES` is refused before it is read
 (pure-Python PyYAML parses about 0.2 MB/s; a case or study file is a few kB).
 """
+
 from __future__ import annotations
 
 import re
@@ -103,8 +104,10 @@ def read_text_capped(path: str | Path, limit: int, what: str = "file") -> str:
         if not p.is_file():
             raise ConfigError("not a regular file", file=str(path))
         if p.stat().st_size > limit:
-            raise ConfigError(f"{p.stat().st_size / 2**20:.1f} MiB is larger than the {limit / 2**20:g} MiB "
-                              f"limit of a {what}", file=str(path))
+            raise ConfigError(
+                f"{p.stat().st_size / 2**20:.1f} MiB is larger than the {limit / 2**20:g} MiB limit of a {what}",
+                file=str(path),
+            )
         with p.open("rb") as fh:
             data = fh.read(limit + 1)  # a file that grows, or reports no size, is still bounded
         if len(data) > limit:
@@ -142,4 +145,3 @@ def validate_mapping(model: type[BaseModel], data: Any, *, file: str | None, wha
     except ValidationError as exc:
         field, msg = format_validation_error(exc, data)
         raise ConfigError(msg, file=file, field=field) from None
-

@@ -2,6 +2,7 @@
 
 Reading the CSV, the transform and the checks against the body are :mod:`pdfail.analysis.reference`.
 """
+
 from __future__ import annotations
 
 from typing import Literal
@@ -37,8 +38,9 @@ class ForceDisplacementCfg(Strict):
     """An experimental load-displacement curve (pdfail.analysis.load_displacement, docs/outputs.md)."""
 
     csv: str = Field(description="CSV of the curve, relative to the reference file's folder")
-    columns: tuple[str, str] | None = Field(None, description="the displacement and force columns (default: the "
-                                                              "first two)")
+    columns: tuple[str, str] | None = Field(
+        None, description="the displacement and force columns (default: the first two)"
+    )
     units: ForceUnitsCfg = Field(ForceUnitsCfg(), description="units of the two columns")
     set: str = Field(description="the case's node set the curve belongs to")
     component: Literal["x", "y"] = Field(description="the axis of the force and the displacement")
@@ -53,29 +55,36 @@ class ReferenceCfg(Strict):
     case: str | None = Field(None, description="the case this reference belongs to (informative)")
     description: str = Field("", description="free text")
     kind: Literal["experiment", "theory", "simulation"] = Field(
-        description="what the path is: a measured crack, a theory prediction, or another simulation")
+        description="what the path is: a measured crack, a theory prediction, or another simulation"
+    )
     source: str = Field(min_length=1, description="citation: who measured or predicted it, and where published")
-    estimate: Flag = Field(False, description="true: an estimate, not a published value; tables and figures label "
-                                              "the reference '(estimate)'")
+    estimate: Flag = Field(
+        False,
+        description="true: an estimate, not a published value; tables and figures label the reference '(estimate)'",
+    )
     csv: str | None = Field(None, description="CSV file of the points, relative to this file's folder")
     units: Literal["m", "mm"] = Field("mm", description="length unit of the CSV points and of transform.offset")
-    columns: tuple[str, str] | None = Field(None, description="names of the x and y columns (default: the first "
-                                                              "two)")
-    separator: str = Field(",", min_length=1, description="column separator of the CSV: one character such as "
-                                                          "',' ';' or '\\t', or 'whitespace'")
+    columns: tuple[str, str] | None = Field(None, description="names of the x and y columns (default: the first two)")
+    separator: str = Field(
+        ",",
+        min_length=1,
+        description="column separator of the CSV: one character such as ',' ';' or '\\t', or 'whitespace'",
+    )
     skip_rows: NonNegativeCount = Field(0, description="lines skipped before the header line")
     origin_row: NonNegativeCount | None = Field(
-        None, description="data row (0 = the first after the header) holding an origin: it is subtracted from "
-                          "the other points and is not a point itself")
+        None,
+        description="data row (0 = the first after the header) holding an origin: it is subtracted from "
+        "the other points and is not a point itself",
+    )
     transform: TransformCfg = Field(TransformCfg(), description="scale, rotation and offset into the case frame")
     force_displacement: ForceDisplacementCfg | None = Field(
-        None, description="an experimental load-displacement curve of the same test (docs/outputs.md)")
-    kink_angle_deg: Finite | None = Field(None, description="direction of first growth, degrees counter-clockwise "
-                                                            "from +x (default: fitted to the path)")
-    start_mm: Vec2 | None = Field(None, description="theory line: start [x, y] (the crack tip) in the case "
-                                                    "frame, mm")
-    angle_deg: Finite | None = Field(None, description="theory line: direction, degrees counter-clockwise from "
-                                                       "+x")
+        None, description="an experimental load-displacement curve of the same test (docs/outputs.md)"
+    )
+    kink_angle_deg: Finite | None = Field(
+        None, description="direction of first growth, degrees counter-clockwise from +x (default: fitted to the path)"
+    )
+    start_mm: Vec2 | None = Field(None, description="theory line: start [x, y] (the crack tip) in the case frame, mm")
+    angle_deg: Finite | None = Field(None, description="theory line: direction, degrees counter-clockwise from +x")
     length_mm: PositiveFinite | None = Field(None, description="theory line: length, mm")
 
     @field_validator("source")
@@ -98,8 +107,9 @@ def check_reference(cfg: ReferenceCfg, *, file: str | None) -> None:
     given = [k for k in _LINE_KEYS if getattr(cfg, k) is not None]
     if cfg.csv is not None:
         if given:
-            raise ConfigError(f"give csv or a theory line ({', '.join(_LINE_KEYS)}), not both", file=file,
-                              field=given[0])
+            raise ConfigError(
+                f"give csv or a theory line ({', '.join(_LINE_KEYS)}), not both", file=file, field=given[0]
+            )
         return
     if cfg.kind != "theory":
         raise ConfigError(f"kind {cfg.kind} needs a csv", file=file, field="csv")

@@ -2,6 +2,7 @@
 
 Expansion into runs (case files resolved, criteria checked) is :mod:`pdfail.study.expand`.
 """
+
 from __future__ import annotations
 
 from typing import Annotated, Any, Literal
@@ -55,8 +56,10 @@ def _reference_kind(value: Any) -> str:
 
 
 #: A reference YAML path, an inline theory line, or false (no reference).
-ReferenceEntry = Annotated[Annotated[str, Tag("file")] | Annotated[TheoryRefCfg, Tag("theory")]
-                           | Annotated[Literal[False], Tag("none")], Discriminator(_reference_kind)]
+ReferenceEntry = Annotated[
+    Annotated[str, Tag("file")] | Annotated[TheoryRefCfg, Tag("theory")] | Annotated[Literal[False], Tag("none")],
+    Discriminator(_reference_kind),
+]
 
 
 class CaseEntry(Strict):
@@ -67,15 +70,22 @@ class CaseEntry(Strict):
     inline: dict[str, Any] | None = Field(None, description="a whole case (the keys of a case file)")
     label: str | None = Field(None, pattern=LABEL_PATTERN, description="folder/table name (default: the case name)")
     reference: ReferenceEntry | None = Field(
-        None, description="reference YAML path (relative to the study file), an inline theory line, or false; "
-                          "default: references/<case name>.yaml or references/<case name>_*.yaml")
+        None,
+        description="reference YAML path (relative to the study file), an inline theory line, or false; "
+        "default: references/<case name>.yaml or references/<case name>_*.yaml",
+    )
     time: TimeOverride | None = Field(None, description="overrides of the case's time keys")
     discretization: ResolutionOverride | None = Field(None, description="the case's base (delta, m)")
     sweeps: list[SweepCfg] | None = Field(None, description="replaces the study-level sweeps for this case")
-    load: LoadObservableCfg | None = Field(None, description=(
-        "set and component of the load-displacement curve (peak_force_N); replaces the case's output.load"))
-    analysis_time: PositiveFinite | None = Field(None, description=(
-        "s; the crack path is analysed at the damage snapshot nearest this time instead of the end"))
+    load: LoadObservableCfg | None = Field(
+        None,
+        description=(
+            "set and component of the load-displacement curve (peak_force_N); replaces the case's output.load"
+        ),
+    )
+    analysis_time: PositiveFinite | None = Field(
+        None, description=("s; the crack path is analysed at the damage snapshot nearest this time instead of the end")
+    )
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -89,8 +99,9 @@ class CriterionEntry(Strict):
 
     name: str = Field(description="registered criterion name (pdfail criteria)")
     label: str | None = Field(None, pattern=LABEL_PATTERN, description="unique label (default: the name)")
-    params: dict[str, Any] = Field(default_factory=dict, description="the criterion's parameters, applied to "
-                                                                     "every case of the study")
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="the criterion's parameters, applied to every case of the study"
+    )
 
 
 class DeltaSweep(Strict):
@@ -98,8 +109,9 @@ class DeltaSweep(Strict):
 
     type: Literal["delta"] = Field(description="sweep kind")
     horizon: list[PositiveFinite] | None = Field(None, min_length=1, description="horizons delta, m")
-    scale: list[PositiveFinite] | None = Field(None, min_length=1, description="factors on the case's horizon, "
-                                                                               "dimensionless")
+    scale: list[PositiveFinite] | None = Field(
+        None, min_length=1, description="factors on the case's horizon, dimensionless"
+    )
     m: PositiveFinite | None = Field(None, description="fixed m-ratio (default: the case's)")
 
     @model_validator(mode="after")
@@ -135,10 +147,12 @@ class RotationSweep(Strict):
     """The specimen turned inside the lattice: every case of the sweep is run at each angle (docs/formats.md)."""
 
     type: Literal["rotation"] = Field(description="sweep kind")
-    angles_deg: list[Finite] = Field(min_length=1, description="rotations of the specimen, degrees counter-clockwise "
-                                                               "(0 = the case as written)")
-    center: Vec2 | None = Field(None, description="centre of rotation [x, y], m (default: the centre of the "
-                                                  "body's bounding box)")
+    angles_deg: list[Finite] = Field(
+        min_length=1, description="rotations of the specimen, degrees counter-clockwise (0 = the case as written)"
+    )
+    center: Vec2 | None = Field(
+        None, description="centre of rotation [x, y], m (default: the centre of the body's bounding box)"
+    )
 
     @field_validator("angles_deg")
     @classmethod
@@ -160,14 +174,18 @@ class OutputsCfg(Strict):
     convergence: Flag = Field(True, description="draw metrics against delta and m when the study sweeps them")
     load_displacement: Flag = Field(True, description="<case>/load_displacement.png: every criterion's curve")
     damage_evolution: Flag = Field(True, description="runs/<run_id>/damage_evolution.png: a strip of snapshots")
-    threshold: Finite = Field(0.35, gt=0.0, lt=1.0, description="damage level (0, 1) above which a node is on "
-                                                                "the crack path, dimensionless")
+    threshold: Finite = Field(
+        0.35, gt=0.0, lt=1.0, description="damage level (0, 1) above which a node is on the crack path, dimensionless"
+    )
     rank_by: list[Literal[RANK_METRICS]] = Field(  # type: ignore[valid-type]
-        default_factory=lambda: ["mean_deviation_mm", "hausdorff_mm", "kink_angle_error_deg"], min_length=1,
-        description="metrics that rank the criteria: the first metric finite for some criterion picks the best")
+        default_factory=lambda: ["mean_deviation_mm", "hausdorff_mm", "kink_angle_error_deg"],
+        min_length=1,
+        description="metrics that rank the criteria: the first metric finite for some criterion picks the best",
+    )
     dpi: PositiveCount = Field(100, description="resolution of the PNG figures, dots per inch")
-    figsize_in: tuple[PositiveFinite, PositiveFinite] = Field((8.0, 6.0), description="figure size [width, "
-                                                                                       "height], inches")
+    figsize_in: tuple[PositiveFinite, PositiveFinite] = Field(
+        (8.0, 6.0), description="figure size [width, height], inches"
+    )
 
 
 def _case_kind(value: Any) -> str:
@@ -186,8 +204,7 @@ class CalibrationTargetCfg(Strict):
     """The value the observable must reach: a number, its unit and where it comes from."""
 
     value: PositiveFinite = Field(description="target value of the observable, in ``unit``")
-    unit: Literal["N", "kN", "s", "ms", "us"] = Field(description="N or kN (peak_force); s, ms or us "
-                                                                  "(initiation_time)")
+    unit: Literal["N", "kN", "s", "ms", "us"] = Field(description="N or kN (peak_force); s, ms or us (initiation_time)")
     source: str = Field(min_length=1, description="where the target comes from (formula, K_Ic and citation)")
 
 
@@ -195,27 +212,35 @@ class CalibrateCfg(Strict):
     """Fit every criterion's declared strength, at each (delta, m) of the study, on one mode-I case."""
 
     case: CaseItem = Field(description="the calibration case: a name or a case entry (case/file/inline)")
-    observable: Literal["peak_force", "initiation_time"] = Field(description=(
-        "peak_force: max |F| of a node set along a component (history.csv); initiation_time: time of the "
-        "first broken bond (history.csv broken_pairs)"))
-    load: LoadObservableCfg | None = Field(None, description="set and component of the peak force (default: "
-                                                             "the case's load observable)")
+    observable: Literal["peak_force", "initiation_time"] = Field(
+        description=(
+            "peak_force: max |F| of a node set along a component (history.csv); initiation_time: time of the "
+            "first broken bond (history.csv broken_pairs)"
+        )
+    )
+    load: LoadObservableCfg | None = Field(
+        None, description="set and component of the peak force (default: the case's load observable)"
+    )
     target: CalibrationTargetCfg = Field(description="the target value, its unit and source")
-    factor: Finite = Field(1.5, gt=1.0, le=100.0, description="bracket expansion factor on the strength, "
-                                                              "dimensionless (> 1)")
-    initial: dict[str, PositiveFinite] = Field(default_factory=dict, description=(
-        "first guess of the strength per criterion label (default: the criterion's own value on the case)"))
-    tolerance: Finite = Field(0.02, gt=0.0, lt=1.0, description="relative tolerance on the observable, "
-                                                                "dimensionless")
-    max_runs: PositiveCount = Field(12, le=100, description="most calibration runs per criterion and "
-                                                             "resolution")
+    factor: Finite = Field(
+        1.5, gt=1.0, le=100.0, description="bracket expansion factor on the strength, dimensionless (> 1)"
+    )
+    initial: dict[str, PositiveFinite] = Field(
+        default_factory=dict,
+        description=(
+            "first guess of the strength per criterion label (default: the criterion's own value on the case)"
+        ),
+    )
+    tolerance: Finite = Field(0.02, gt=0.0, lt=1.0, description="relative tolerance on the observable, dimensionless")
+    max_runs: PositiveCount = Field(12, le=100, description="most calibration runs per criterion and resolution")
 
     @model_validator(mode="after")
     def _unit_fits(self):
         units = TARGET_UNITS[self.observable]
         if self.target.unit not in units:
-            raise ValueError(f"target.unit {self.target.unit!r} is not a unit of {self.observable} "
-                             f"({', '.join(units)})")
+            raise ValueError(
+                f"target.unit {self.target.unit!r} is not a unit of {self.observable} ({', '.join(units)})"
+            )
         if self.load is not None and self.observable != "peak_force":
             raise ValueError("load is only for observable peak_force")
         return self
@@ -230,13 +255,14 @@ class StudyCfg(Strict):
 
     name: str = Field(pattern=LABEL_PATTERN, description="study name (letters, digits, _ . + -)")
     description: str = Field("", description="shown at the top of report.md")
-    case_dirs: list[str] = Field(default_factory=list, description="extra folders searched for case names, "
-                                                                   "relative to the study file")
+    case_dirs: list[str] = Field(
+        default_factory=list, description="extra folders searched for case names, relative to the study file"
+    )
     cases: list[CaseItem] = Field(description="the cases: names, or mappings with case/file/inline")
     criteria: list[CriterionEntry] = Field(description="the criteria compared")
     base_resolution: Flag = Field(True, description="also run each case at its own (delta, m)")
     sweeps: list[SweepCfg] = Field(default_factory=list, description="resolution sweeps applied to every case")
     outputs: OutputsCfg = Field(OutputsCfg(), description="figures, threshold and ranking")
-    calibrate: CalibrateCfg | None = Field(None, description="fit each criterion's strength on a mode-I case "
-                                                             "before the runs (default: no calibration)")
-
+    calibrate: CalibrateCfg | None = Field(
+        None, description="fit each criterion's strength on a mode-I case before the runs (default: no calibration)"
+    )

@@ -13,6 +13,7 @@ Plugin authors use them in their ``Params`` models (``from pdfail import Positiv
         model_config = ConfigDict(extra="forbid")
         cohesion: PositiveFinite = Field(description="cohesion c, Pa")
 """
+
 from __future__ import annotations
 
 from typing import Annotated

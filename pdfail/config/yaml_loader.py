@@ -18,6 +18,7 @@ a node containing them. Merge keys (``<<``, not part of YAML 1.2) are plain keys
 kept (rather than ruamel.yaml) because it is already a dependency and these rules are a few resolvers and
 two overrides on its documented ``SafeLoader`` extension points.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,8 +34,10 @@ MAX_DEPTH = 100
 MAX_NODES = 1_000_000
 
 _INT = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
-_FLOAT = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
-                    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
+_FLOAT = re.compile(
+    r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"
+)
 _BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 _NULL = re.compile(r"^(?:~|null|Null|NULL|)$")
 
@@ -122,8 +125,9 @@ def _expanded_size(root: Node) -> int:
         if id(node) in sizes:
             continue
         if not done and id(node) in open_:
-            raise YAMLInputError("an alias refers to a node that contains it (recursive structure)",
-                                 node.start_mark.line + 1)
+            raise YAMLInputError(
+                "an alias refers to a node that contains it (recursive structure)", node.start_mark.line + 1
+            )
         children: list[Node] = []
         if isinstance(node, SequenceNode):
             children = list(node.value)

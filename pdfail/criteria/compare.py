@@ -8,6 +8,7 @@ For a plugin author's fast rewrite (numba) of a reference (numpy) version::
         diff = compare_implementations(NodeRankine, FastNodeRankine, {"sigma_t": 5e6})
         assert diff is None, diff
 """
+
 from __future__ import annotations
 
 from collections.abc import Iterable
@@ -36,14 +37,23 @@ class Difference:
         def show(ks: np.ndarray) -> str:
             return f"{len(ks)} bonds" + (f" (first: {', '.join(map(str, ks[:5]))})" if len(ks) else "")
 
-        return (f"under {DESCRIPTIONS[self.loading]}, after step {self.step}: {self.name_a} broke {show(self.only_a)} "
-                f"that {self.name_b} kept, {self.name_b} broke {show(self.only_b)} that {self.name_a} kept")
+        return (
+            f"under {DESCRIPTIONS[self.loading]}, after step {self.step}: {self.name_a} broke {show(self.only_a)} "
+            f"that {self.name_b} kept, {self.name_b} broke {show(self.only_b)} that {self.name_a} kept"
+        )
 
 
-def compare_implementations(a: type[FailureCriterion], b: type[FailureCriterion], params: dict[str, Any] | None = None,
-                            *, params_b: dict[str, Any] | None = None, loading: str | Iterable[str] = LOADINGS,
-                            material: Material = MATERIAL, max_strain: float = 0.05,
-                            steps: int = 50) -> Difference | None:
+def compare_implementations(
+    a: type[FailureCriterion],
+    b: type[FailureCriterion],
+    params: dict[str, Any] | None = None,
+    *,
+    params_b: dict[str, Any] | None = None,
+    loading: str | Iterable[str] = LOADINGS,
+    material: Material = MATERIAL,
+    max_strain: float = 0.05,
+    steps: int = 50,
+) -> Difference | None:
     """Run ``a(params)`` and ``b(params_b or params)`` on the kit's prescribed runs (each of ``loading``, default
     all six, up to ``max_strain``); return the first :class:`Difference` in the broken bonds, or None if both
     broke the same bonds after every step of every loading."""

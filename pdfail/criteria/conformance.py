@@ -26,6 +26,7 @@ notch in mode I and in mixed mode), so a test is exact, fast and independent of 
 - a declared strength resolves after bind, ``with_strength`` sets it, and a higher strength breaks no earlier;
 - two identical runs break the same bonds at the same steps.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -64,8 +65,10 @@ def as_invalid(entry: Any) -> Invalid:
         return Invalid(entry[0], entry[1])
     if isinstance(entry, dict) and len(entry) == 1:
         return Invalid(entry, next(iter(entry)))
-    raise TypeError(f"invalid entry {entry!r}: give Invalid(params, names) (or a one-key dict) so the kit knows "
-                    "which parameter the error must name")
+    raise TypeError(
+        f"invalid entry {entry!r}: give Invalid(params, names) (or a one-key dict) so the kit knows "
+        "which parameter the error must name"
+    )
 
 
 @dataclass
@@ -92,8 +95,9 @@ class Case:
     def __post_init__(self):
         self.invalid = [as_invalid(e) for e in self.invalid]
         self.holds_under = frozenset(self.holds_under)
-        self.breaks_under = (frozenset(LOADINGS) - self.holds_under if self.breaks_under is None
-                             else frozenset(self.breaks_under))
+        self.breaks_under = (
+            frozenset(LOADINGS) - self.holds_under if self.breaks_under is None else frozenset(self.breaks_under)
+        )
         unknown = (self.breaks_under | self.holds_under) - set(LOADINGS)
         if unknown:
             raise ValueError(f"unknown loadings {sorted(unknown)}; known: {', '.join(LOADINGS)}")
@@ -163,15 +167,17 @@ class CriterionConformance:
                 if ks is not None and len(ks):
                     assert np.all(history[step][ks] == 1), (
                         f"under {DESCRIPTIONS[loading]}, step {step + 1}: proposed bonds that were already broken "
-                        "(clear the mask entries set at the last step, and propose intact bonds only)")
+                        "(clear the mask entries set at the last step, and propose intact bonds only)"
+                    )
 
     def test_nothing_breaks_at_zero_load(self, case):
         for loading, rigid in (("tension", (0.0, 0.0)), ("tension", (2e-4, -1e-4)), ("mode_I", (1e-4, 1e-4))):
             sim, rec, _ = prescribed_run(case, 0.0, loading=loading, rigid=rigid, steps=10)
             assert not rec.errors, rec.errors[0]
             where = "the notched plate" if loading in NOTCHED else "the plate"
-            assert sim.broken_pairs == 0, (f"{sim.broken_pairs} pairs of {where} broke without deformation "
-                                           f"(rigid translation {rigid} m)")
+            assert sim.broken_pairs == 0, (
+                f"{sim.broken_pairs} pairs of {where} broke without deformation (rigid translation {rigid} m)"
+            )
             assert all(m is None or len(m) == 0 for m in rec.masks), "proposed bonds without deformation"
 
     def test_breaks_under_its_loadings(self, case):
@@ -179,14 +185,16 @@ class CriterionConformance:
             sim, _, _ = prescribed_run(case, loading=loading)
             assert sim.broken_pairs > 0, (
                 f"nothing broke under {DESCRIPTIONS[loading]} up to principal strain {case.max_strain}; if the "
-                f"criterion is not meant to break under {loading!r}, leave it out of Case.breaks_under")
+                f"criterion is not meant to break under {loading!r}, leave it out of Case.breaks_under"
+            )
 
     def test_holds_under_its_declared_loadings(self, case):
         for loading in (x for x in LOADINGS if x in case.holds_under):
             sim, _, _ = prescribed_run(case, loading=loading)
             assert sim.broken_pairs == 0, (
                 f"{sim.broken_pairs} pairs broke under {DESCRIPTIONS[loading]} up to principal strain "
-                f"{case.max_strain}, although Case.holds_under lists {loading!r}")
+                f"{case.max_strain}, although Case.holds_under lists {loading!r}"
+            )
 
     def test_notch_breaks_at_the_tip(self, case):
         for loading in (x for x in LOADINGS if x in case.breaks_under and x in NOTCHED):
@@ -197,10 +205,12 @@ class CriterionConformance:
             first = dist[(history[step - 1] == 1) & (history[step] == 0)]
             where = f"under {DESCRIPTIONS[loading]} the first bonds to break (step {step})"
             assert first.min() <= sim.model.disc.horizon, (
-                f"{where} are {first.min() * 1e3:.2f} mm or more from the crack tip, the most loaded point")
+                f"{where} are {first.min() * 1e3:.2f} mm or more from the crack tip, the most loaded point"
+            )
             assert first.mean() < dist[history[0] == 1].mean(), (
                 f"{where} are not concentrated at the crack tip (mean distance {first.mean() * 1e3:.2f} mm); if the "
-                "whole plate breaks at once, lower Case.max_strain or raise Case.steps")
+                "whole plate breaks at once, lower Case.max_strain or raise Case.steps"
+            )
 
     def test_params_validation(self, case):
         entries = [Invalid({**case.params, "no_such_parameter": 1.0}, "no_such_parameter")]
@@ -210,9 +220,11 @@ class CriterionConformance:
             except ConfigError as exc:
                 msg = str(exc)
                 missing = [w for w in (repr(case.criterion.name), *bad.required) if w not in msg]
-                assert not missing, (f"the error for params {bad.params} must name the criterion "
-                                     f"{case.criterion.name!r} and {', '.join(bad.required)}; it lacks "
-                                     f"{', '.join(missing)}: {msg!r}")
+                assert not missing, (
+                    f"the error for params {bad.params} must name the criterion "
+                    f"{case.criterion.name!r} and {', '.join(bad.required)}; it lacks "
+                    f"{', '.join(missing)}: {msg!r}"
+                )
             else:
                 raise AssertionError(f"params {bad.params} were accepted; Case.invalid says they must be refused")
 
@@ -227,12 +239,16 @@ class CriterionConformance:
             except PdfailError as exc:
                 msg = str(exc)
                 missing = [w for w in (repr(name), *names) if w not in msg]
-                assert not missing, (f"bind with params {params} on {material} must raise a PdfailError naming "
-                                     f"{', '.join([repr(name), *names])}; it lacks {', '.join(missing)}: {msg!r}")
+                assert not missing, (
+                    f"bind with params {params} on {material} must raise a PdfailError naming "
+                    f"{', '.join([repr(name), *names])}; it lacks {', '.join(missing)}: {msg!r}"
+                )
             except Exception as exc:
-                raise AssertionError(f"bind with params {params} on {material} raised {type(exc).__name__}: {exc}; "
-                                     f"raise pdfail.PdfailError('criterion {name!r}: ...') naming the parameter "
-                                     "instead") from exc
+                raise AssertionError(
+                    f"bind with params {params} on {material} raised {type(exc).__name__}: {exc}; "
+                    f"raise pdfail.PdfailError('criterion {name!r}: ...') naming the parameter "
+                    "instead"
+                ) from exc
             else:
                 assert not must_fail, f"bind with params {params} on {material} succeeded; Case.invalid says it fails"
 
@@ -246,16 +262,22 @@ class CriterionConformance:
         assert isinstance(value, float) and value > 0, f"resolved_strength must be a float > 0, got {value!r}"
         stronger = cls.with_strength(case.params, 2.0 * value)
         assert bind_on(case, case.material, stronger).resolved_strength == 2.0 * value, (
-            f"with_strength set {cls.strength} = {2.0 * value}, but resolved_strength does not return it")
+            f"with_strength set {cls.strength} = {2.0 * value}, but resolved_strength does not return it"
+        )
         loading = next((x for x in LOADINGS if x in case.breaks_under), None)
         if loading is None:
             return
         weak = first_break(prescribed_run(case, loading=loading)[2])
-        strong = first_break(prescribed_run(Case(cls, stronger, material=case.material, steps=case.steps,
-                                                 max_strain=case.max_strain), loading=loading)[2])
+        strong = first_break(
+            prescribed_run(
+                Case(cls, stronger, material=case.material, steps=case.steps, max_strain=case.max_strain),
+                loading=loading,
+            )[2]
+        )
         assert weak is not None and (strong is None or strong >= weak), (
             f"under {DESCRIPTIONS[loading]}, doubling {cls.strength} made bonds break earlier (step {strong} "
-            f"instead of {weak}): the strength must be a threshold")
+            f"instead of {weak}): the strength must be a threshold"
+        )
 
     def test_deterministic(self, case):
         a, _, ha = prescribed_run(case, loading="mixed_mode")

@@ -9,6 +9,7 @@
   ``fields.alive`` (or any other field) fails loudly instead of corrupting the run. The views are made once
   per run and reused (a few microseconds per step in all); the solver's own arrays stay writable.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -27,8 +28,18 @@ if TYPE_CHECKING:  # pragma: no cover
     from .interface import CriterionContext, FailureCriterion, Fields
 
 #: Array attributes of Fields handed to plugins as read-only views.
-FIELD_ARRAYS = ("row_ptr", "col", "sid", "alive", "stretch", "stress", "stress_valid", "bond_work", "stretch_max",
-                "stretch_min")
+FIELD_ARRAYS = (
+    "row_ptr",
+    "col",
+    "sid",
+    "alive",
+    "stretch",
+    "stress",
+    "stress_valid",
+    "bond_work",
+    "stretch_max",
+    "stretch_min",
+)
 STENCIL_ARRAYS = ("offsets", "xi_x", "xi_y", "length", "omega", "beta", "lut")
 
 _readonly_stencils: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -102,8 +113,9 @@ def _fault(criterion: FailureCriterion, where: str, exc: BaseException) -> Crite
     text = " ".join(str(exc).split())
     what = f"{type(exc).__name__}: {text}" if text else type(exc).__name__
     details = "".join(traceback.format_exception(exc))
-    return CriterionFault(f"criterion {criterion.name!r} failed in {where}: {what} "
-                          f"(at {fault_location(criterion, exc)})", details=details)
+    return CriterionFault(
+        f"criterion {criterion.name!r} failed in {where}: {what} (at {fault_location(criterion, exc)})", details=details
+    )
 
 
 def call_bind(criterion: FailureCriterion, context: CriterionContext) -> None:
@@ -123,11 +135,12 @@ def check_mask(criterion: FailureCriterion, mask: object, n_bonds: int, where: s
         return None
     expected = f"expected None or a bool numpy array of shape ({n_bonds},)"
     if not isinstance(mask, np.ndarray):
-        raise CriterionFault(f"criterion {criterion.name!r} returned a {type(mask).__name__} from {where}; "
-                             f"{expected}")
+        raise CriterionFault(f"criterion {criterion.name!r} returned a {type(mask).__name__} from {where}; {expected}")
     if mask.dtype != np.bool_ or mask.shape != (n_bonds,):
-        raise CriterionFault(f"criterion {criterion.name!r} returned an array of dtype {mask.dtype} and shape "
-                             f"{mask.shape} from {where}; {expected}")
+        raise CriterionFault(
+            f"criterion {criterion.name!r} returned an array of dtype {mask.dtype} and shape "
+            f"{mask.shape} from {where}; {expected}"
+        )
     return mask
 
 

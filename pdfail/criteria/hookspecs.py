@@ -11,6 +11,7 @@ Plugin authors decorate their functions with :data:`pdfail.hookimpl`::
 Hooks are called with keyword arguments only; a hook's signature only ever grows by new arguments,
 so an implementation may accept a subset of them (pluggy passes what it asks for).
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable

@@ -4,6 +4,7 @@ A criterion *proposes* bonds to break from arrays the solver computed for it; th
 proposal (irreversibly, to both directions of each pair). docs/plugin-authors.md is the reference (every
 attribute listed there is checked against these classes by tests/plugins/test_author_reference.py).
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
@@ -17,7 +18,6 @@ from ..config.files import error_message
 from ..errors import ConfigError, PdfailError
 
 if TYPE_CHECKING:  # pragma: no cover
-
     from ..model.discretization import Stencil
     from ..model.materials import Material
 
@@ -202,5 +202,6 @@ def validate_criterion_class(cls: Any) -> None:
     if cls.Params.model_config.get("extra") != "forbid":
         raise PdfailError(f"criterion {cls.name!r}: Params must set model_config extra='forbid'")
     if cls.strength is not None and cls.strength not in cls.Params.model_fields:
-        raise PdfailError(f"criterion {cls.name!r}: strength {cls.strength!r} is not a parameter of "
-                          f"{cls.Params.__name__}")
+        raise PdfailError(
+            f"criterion {cls.name!r}: strength {cls.strength!r} is not a parameter of {cls.Params.__name__}"
+        )

@@ -14,6 +14,7 @@ principal strain of the full load, or its K-field equivalent):
   ed., Table 2.2) with K_I = E strain sqrt(2 pi delta) (so sigma_yy = E strain at r = delta ahead of the tip)
   for mode I, and K_I = K_II = E strain sqrt(pi delta) for the mixed mode.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,8 +34,11 @@ LOADINGS = ("tension", "compression", "shear", "biaxial", "mode_I", "mixed_mode"
 #: Loadings applied to the notched specimen.
 NOTCHED = frozenset({"mode_I", "mixed_mode"})
 DESCRIPTIONS = {
-    "tension": "uniaxial tension", "compression": "uniaxial compression", "shear": "pure shear",
-    "biaxial": "equibiaxial tension", "mode_I": "a mode-I K-field at a notch",
+    "tension": "uniaxial tension",
+    "compression": "uniaxial compression",
+    "shear": "pure shear",
+    "biaxial": "equibiaxial tension",
+    "mode_I": "a mode-I K-field at a notch",
     "mixed_mode": "a mixed-mode (K_II = K_I) K-field at a notch",
 }
 
@@ -42,8 +46,9 @@ DESCRIPTIONS = {
 MATERIAL = Material(2.94e9, 0.3, 1190.0, "stress", G0=300.0, sigma_t=5e6, sigma_c=60e6)
 
 
-def specimen(material: Material = MATERIAL, n: int = 14, dx: float = 1e-3, m: float = 3.0, *,
-             notch: bool = False) -> Model:
+def specimen(
+    material: Material = MATERIAL, n: int = 14, dx: float = 1e-3, m: float = 3.0, *, notch: bool = False
+) -> Model:
     """A square plate of n x n nodes (side n dx, delta = m dx, h = 5 mm); ``notch`` cuts the bonds across an
     edge crack from the left edge to the centre (the crack tip, see :func:`notch_tip`)."""
     side = n * dx
@@ -140,8 +145,10 @@ class Recorder:
             self.masks.append(None)
             return None
         if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_ or mask.shape != (fields.n_bonds,):
-            self.errors.append(f"step {fields.step}: mask must be a bool ndarray of shape ({fields.n_bonds},), got "
-                               f"{type(mask).__name__} {getattr(mask, 'dtype', '')} {getattr(mask, 'shape', '')}")
+            self.errors.append(
+                f"step {fields.step}: mask must be a bool ndarray of shape ({fields.n_bonds},), got "
+                f"{type(mask).__name__} {getattr(mask, 'dtype', '')} {getattr(mask, 'shape', '')}"
+            )
             self.masks.append(None)
             return None
         self.masks.append(np.flatnonzero(mask))
@@ -162,8 +169,14 @@ def run_prescribed(criterion: FailureCriterion, model: Model, ux: np.ndarray, uy
     return sim, rec, np.array(history)
 
 
-def prescribed_run(case, strain: float | None = None, *, loading: str = "tension",
-                   rigid: tuple[float, float] = (0.0, 0.0), steps: int | None = None):
+def prescribed_run(
+    case,
+    strain: float | None = None,
+    *,
+    loading: str = "tension",
+    rigid: tuple[float, float] = (0.0, 0.0),
+    steps: int | None = None,
+):
     """Run ``case.criterion(case.params)`` on the kit's specimen under ``loading`` up to ``strain``
     (default ``case.max_strain``), plus a rigid translation ``rigid`` (m).
 

@@ -10,6 +10,7 @@ that registers a name another plugin registers too, is recorded as :class:`Unava
 entry point and how to disable it) and blocks only the commands that ask for one of its criteria - or for an
 unknown name, which a plugin that failed to load might have provided. ``pdfail criteria`` lists them.
 """
+
 from __future__ import annotations
 
 import os
@@ -38,8 +39,11 @@ class Unavailable:
     entry_points: tuple[str, ...] = ()  # "name = value" of each plugin that is an entry point
 
     def message(self) -> str:
-        eps = f" (entry point {', '.join(repr(e) for e in self.entry_points)} of group {ENTRY_POINT_GROUP!r})" \
-            if self.entry_points else ""
+        eps = (
+            f" (entry point {', '.join(repr(e) for e in self.entry_points)} of group {ENTRY_POINT_GROUP!r})"
+            if self.entry_points
+            else ""
+        )
         which = " or ".join(f"{DISABLE_VARIABLE}={p}" for p in self.plugins)
         return f"plugin {' and '.join(repr(p) for p in self.plugins)}{eps}: {self.reason}; set {which} to skip it"
 
@@ -69,8 +73,9 @@ class Criteria(dict[str, type[FailureCriterion]]):
         err = UnknownCriterion(name, list(self))
         maybe = [u for u in self.unavailable if not u.criteria]
         if maybe:
-            err.args = (f"{err.args[0]}; a plugin that failed to load may provide it: "
-                        f"{'; '.join(u.message() for u in maybe)}",)
+            err.args = (
+                f"{err.args[0]}; a plugin that failed to load may provide it: {'; '.join(u.message() for u in maybe)}",
+            )
         return err
 
 
@@ -123,8 +128,7 @@ def get_plugin_manager(*, builtins: bool = True, entry_points: bool = True) -> P
         except pluggy.PluginValidationError as exc:
             name = pm.get_name(exc.plugin) or "?"
             pm.unregister(exc.plugin)
-            pm.unavailable.append(Unavailable((name,), f"failed to load: {_why(exc)}", (),
-                                              _labels(pm, [name])))
+            pm.unavailable.append(Unavailable((name,), f"failed to load: {_why(exc)}", (), _labels(pm, [name])))
     return pm
 
 
@@ -148,16 +152,22 @@ def _register_per_plugin(pm: pluggy.PluginManager) -> tuple[Providers, list[Unav
         try:
             impl.function(**{a: classes.append for a in impl.argnames if a == "register"})
         except (Exception, SystemExit) as exc:  # noqa: BLE001 - a broken plugin blocks only its own criteria
-            failed.append(Unavailable((plugin,), f"its pdfail_register_criteria hook raised {_why(exc)}", (),
-                                      _labels(pm, [plugin])))
+            failed.append(
+                Unavailable(
+                    (plugin,), f"its pdfail_register_criteria hook raised {_why(exc)}", (), _labels(pm, [plugin])
+                )
+            )
             continue
         for cls in classes:
             try:
                 validate_criterion_class(cls)
             except PdfailError as exc:
                 name = getattr(cls, "name", "")
-                failed.append(Unavailable((plugin,), str(exc), (name,) if isinstance(name, str) and name else (),
-                                          _labels(pm, [plugin])))
+                failed.append(
+                    Unavailable(
+                        (plugin,), str(exc), (name,) if isinstance(name, str) and name else (), _labels(pm, [plugin])
+                    )
+                )
                 continue
             if all(c is not cls for c, _ in found.get(cls.name, [])):
                 found.setdefault(cls.name, []).append((cls, plugin))
@@ -175,8 +185,14 @@ def collect_criteria(pm: pluggy.PluginManager) -> Criteria:
             continue
         classes = " and ".join(f"{c.__module__}.{c.__qualname__}" for c, _ in providers)
         plugins = [p for _, p in providers]
-        failed.append(Unavailable(tuple(dict.fromkeys(plugins)), f"duplicate criterion name {name!r}: {classes}",
-                                  (name,), _labels(pm, plugins)))
+        failed.append(
+            Unavailable(
+                tuple(dict.fromkeys(plugins)),
+                f"duplicate criterion name {name!r}: {classes}",
+                (name,),
+                _labels(pm, plugins),
+            )
+        )
     return Criteria(usable, [*getattr(pm, "unavailable", []), *failed])
 
 

@@ -11,6 +11,7 @@ A file's kind is read from its top-level keys (:func:`file_kind`), so a study fi
 A name is a file's stem (``scb_pmma_b30`` for ``cases/scb_pmma_b30.yaml``). An argument that names an
 existing file, or looks like a path (a folder separator or a ``.yaml``/``.yml`` suffix), is a path.
 """
+
 from __future__ import annotations
 
 import os
@@ -117,6 +118,7 @@ def resolve(arg: str | os.PathLike, kind: str) -> Path:
     found = find_by_name(str(arg), catalogue_dirs(kind), kind)
     if found is None:
         known = ", ".join(e.name for e in entries(kind)) or "(none)"
-        raise ConfigError(f"no such file, and no shipped {kind} of that name; shipped {PLURAL[kind]}: {known}",
-                          file=str(arg))
+        raise ConfigError(
+            f"no such file, and no shipped {kind} of that name; shipped {PLURAL[kind]}: {known}", file=str(arg)
+        )
     return found

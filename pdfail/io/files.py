@@ -4,6 +4,7 @@ Files are created with mode 0666 minus the process umask (0644 under the usual u
 would create them; ``tempfile.mkstemp`` alone gives 0600. JSON is strict: NaN and infinities are written
 as ``null`` (``allow_nan=False``), numpy scalars and arrays as numbers and lists.
 """
+
 from __future__ import annotations
 
 import json

@@ -1,4 +1,5 @@
 """What a manifest records to make a run reproducible: package versions and the hash of the resolved config."""
+
 from __future__ import annotations
 
 import hashlib

@@ -3,6 +3,7 @@
 A result that is empty, truncated, not a zip, holds an unreadable member, lacks a required array or holds
 arrays of inconsistent shapes is a :class:`pdfail.errors.ConfigError`, never a traceback.
 """
+
 from __future__ import annotations
 
 import zipfile
@@ -27,15 +28,16 @@ def _check_shapes(arrays: dict[str, np.ndarray], file: str) -> None:
     x, damage = arrays["x"], arrays["damage"]
     n = len(x)
     if x.shape[1:] != (2,) or damage.shape != (n,):
-        raise ConfigError(f"arrays x {x.shape} and damage {damage.shape} do not describe the same {n} nodes",
-                          file=file)
+        raise ConfigError(f"arrays x {x.shape} and damage {damage.shape} do not describe the same {n} nodes", file=file)
     if not np.isfinite(x).all():
         raise ConfigError("node positions x are not all finite", file=file)
     snaps, times = arrays.get("snap_damage"), arrays.get("snap_time")
-    if snaps is not None and (snaps.ndim != 2 or snaps.shape[1] != n or times is None
-                              or times.shape != (len(snaps),)):
-        raise ConfigError(f"snapshots snap_damage {snaps.shape} and snap_time "
-                          f"{None if times is None else times.shape} do not match {n} nodes", file=file)
+    if snaps is not None and (snaps.ndim != 2 or snaps.shape[1] != n or times is None or times.shape != (len(snaps),)):
+        raise ConfigError(
+            f"snapshots snap_damage {snaps.shape} and snap_time "
+            f"{None if times is None else times.shape} do not match {n} nodes",
+            file=file,
+        )
 
 
 def read_result(run_dir: str | Path) -> dict[str, np.ndarray]:
@@ -53,8 +55,9 @@ def read_result(run_dir: str | Path) -> dict[str, np.ndarray]:
             arrays = {k: z[k] for k in z.files}
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as exc:
         text = " ".join(str(exc).split()) or type(exc).__name__
-        raise ConfigError(f"cannot read result.npz (truncated or not written by pdfail?): {text}"[:300],
-                          file=str(p)) from None
+        raise ConfigError(
+            f"cannot read result.npz (truncated or not written by pdfail?): {text}"[:300], file=str(p)
+        ) from None
     _check_shapes(arrays, str(p))
     return arrays
 
@@ -88,8 +91,12 @@ def node_grid(arrays: dict[str, np.ndarray], dx: float | None = None) -> NodeGri
     """
     if "grid" in arrays and "dx" in arrays:
         shape = tuple(int(v) for v in arrays["grid_shape"])
-        return NodeGrid(float(arrays["dx"]), np.asarray(arrays["grid"], np.int64), (shape[0], shape[1]),
-                        np.asarray(arrays["grid_origin"], float))
+        return NodeGrid(
+            float(arrays["dx"]),
+            np.asarray(arrays["grid"], np.int64),
+            (shape[0], shape[1]),
+            np.asarray(arrays["grid_origin"], float),
+        )
     x = np.asarray(arrays["x"], float)
     if dx is None:
         gaps = np.diff(np.unique(np.round(x[:, 0], 12)))

@@ -8,6 +8,7 @@ show in the damage field, not as gaps in the mesh. Point data (SI units): ``u``,
 (sigma_xx, sigma_yy, sigma_xy, Pa) and ``stress_valid`` (1 where the stress is defined). Every VTU file and
 the PVD index are written atomically; the index is rewritten after each frame, so it lists the frames on disk.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -41,9 +42,14 @@ def _vec3(a: np.ndarray) -> np.ndarray:
     return np.column_stack([a, np.zeros(len(a), a.dtype)])
 
 
-def frame_data(damage: np.ndarray, broken_bonds: np.ndarray | None = None, u: np.ndarray | None = None,
-               v: np.ndarray | None = None, stress: np.ndarray | None = None,
-               stress_valid: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def frame_data(
+    damage: np.ndarray,
+    broken_bonds: np.ndarray | None = None,
+    u: np.ndarray | None = None,
+    v: np.ndarray | None = None,
+    stress: np.ndarray | None = None,
+    stress_valid: np.ndarray | None = None,
+) -> dict[str, np.ndarray]:
     """The point data of one frame from (n,) and (n, 2) / (n, 3) arrays; the fields given are written."""
     data: dict[str, np.ndarray] = {"damage": np.asarray(damage)}
     if broken_bonds is not None:
@@ -54,13 +60,13 @@ def frame_data(damage: np.ndarray, broken_bonds: np.ndarray | None = None, u: np
         data["v"] = _vec3(v)
     if stress is not None:
         data["stress"] = np.asarray(stress)
-        data["stress_valid"] = np.asarray(stress_valid if stress_valid is not None else np.ones(len(stress)),
-                                          np.uint8)
+        data["stress_valid"] = np.asarray(stress_valid if stress_valid is not None else np.ones(len(stress)), np.uint8)
     return data
 
 
-def write_frame(path: str | Path, x: np.ndarray, cells: tuple[np.ndarray, np.ndarray],
-                point_data: dict[str, np.ndarray]) -> None:
+def write_frame(
+    path: str | Path, x: np.ndarray, cells: tuple[np.ndarray, np.ndarray], point_data: dict[str, np.ndarray]
+) -> None:
     """One VTU file (binary, zlib), written atomically."""
     import meshio
 
@@ -73,8 +79,10 @@ def write_frame(path: str | Path, x: np.ndarray, cells: tuple[np.ndarray, np.nda
 def pvd_text(entries: list[tuple[float, str]]) -> str:
     """The PVD index (VTK collection) of (time s, frame file relative to the index) entries."""
     rows = "".join(f'    <DataSet timestep="{t:.10g}" group="" part="0" file={quoteattr(f)}/>\n' for t, f in entries)
-    return ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
-            f"  <Collection>\n{rows}  </Collection>\n</VTKFile>\n")
+    return (
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+        f"  <Collection>\n{rows}  </Collection>\n</VTKFile>\n"
+    )
 
 
 class VtuSeries:
@@ -122,8 +130,14 @@ def export_run(run_dir: str | Path) -> tuple[int, list[str]]:
 
     names: list[str] = []
     for k, t in enumerate(times):
-        data = frame_data(r["snap_damage"][k], at("snap_broken_bonds", k), at("snap_u", k), at("snap_v", k),
-                          at("snap_stress", k), at("snap_stress_valid", k))
+        data = frame_data(
+            r["snap_damage"][k],
+            at("snap_broken_bonds", k),
+            at("snap_u", k),
+            at("snap_v", k),
+            at("snap_stress", k),
+            at("snap_stress_valid", k),
+        )
         series.add(t, data)
         names = list(data)
     return len(times), names

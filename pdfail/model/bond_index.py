@@ -1,4 +1,5 @@
 """Index helpers over the CSR bond arrays (numpy only): the source node of each bond, the bonds of some nodes."""
+
 from __future__ import annotations
 
 import numpy as np

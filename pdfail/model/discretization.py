@@ -121,8 +121,9 @@ def grid_nodes(shape: Shape, dx: float) -> tuple[np.ndarray, np.ndarray]:
     nx = max(1, int(math.ceil((x1 - x0) / dx - 1e-9)))
     ny = max(1, int(math.ceil((y1 - y0) / dx - 1e-9)))
     # x fastest: rows of constant y, good locality
-    gi, gj = (v.ravel() for v in np.meshgrid(np.arange(nx, dtype=np.int32), np.arange(ny, dtype=np.int32),
-                                             indexing="xy"))
+    gi, gj = (
+        v.ravel() for v in np.meshgrid(np.arange(nx, dtype=np.int32), np.arange(ny, dtype=np.int32), indexing="xy")
+    )
     px = x0 + (gi + 0.5) * dx
     py = y0 + (gj + 0.5) * dx
     inside = shape.contains(px, py)

@@ -3,6 +3,7 @@
 Shapes answer ``contains(x, y)`` exactly (analytic tests, vectorised) and give a shapely outline for
 checks and plots. Points on a boundary count as inside.
 """
+
 from __future__ import annotations
 
 import math

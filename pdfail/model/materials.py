@@ -2,6 +2,7 @@
 
 Equation references are to ``REFERENCE.md`` (sections 1, 2, 5, 6) of the project brief.
 """
+
 from __future__ import annotations
 
 import math
@@ -116,8 +117,9 @@ def critical_stretch_bond_based(E: float, G0: float, horizon: float, plane: str 
 LPS_CRACK_CONSTANTS = {"one": (32.0 / (5.0 * math.pi), 0.2342), "inverse_length": (6.0 / math.pi, 0.2076)}
 
 
-def critical_stretch_lps(E: float, nu: float, G0: float, horizon: float, plane: str = "stress",
-                         influence: str = "one") -> float:
+def critical_stretch_lps(
+    E: float, nu: float, G0: float, horizon: float, plane: str = "stress", influence: str = "one"
+) -> float:
     """State-based 2D critical stretch for pdfail's LPS material with influence function ``influence``:
 
     s0 = sqrt(G0 / ([c1 mu + c2 (K2 - 2 mu)] delta)), (c1, c2) = :data:`LPS_CRACK_CONSTANTS` [influence].

@@ -1,4 +1,5 @@
 """Case-file shapes and node-set selectors (validated config objects) as geometry: bodies and node masks."""
+
 from __future__ import annotations
 
 from typing import Any

@@ -3,6 +3,7 @@ atomically), and the damage and path plots of one result in a notebook (``pdfail
 
 The reporting layer is the only place that imports matplotlib, lazily, so nothing else pays for it.
 """
+
 from __future__ import annotations
 
 import io
@@ -48,8 +49,14 @@ def _draw_specimen(ax, cfg) -> None:
             x, y = np.asarray(ring.xy) * 1e3
             ax.plot(x, y, color="0.3", lw=1.0, label="specimen" if k == j == 0 else None)
     for i, c in enumerate(cfg.precracks):
-        ax.plot([c.start[0] * 1e3, c.end[0] * 1e3], [c.start[1] * 1e3, c.end[1] * 1e3], color="k", lw=2.5,
-                solid_capstyle="butt", label="initial crack" if i == 0 else None)
+        ax.plot(
+            [c.start[0] * 1e3, c.end[0] * 1e3],
+            [c.start[1] * 1e3, c.end[1] * 1e3],
+            color="k",
+            lw=2.5,
+            solid_capstyle="butt",
+            label="initial crack" if i == 0 else None,
+        )
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
@@ -111,8 +118,13 @@ def _outside_legend(fig, ax, below: bool) -> None:
     handles, labels = ax.get_legend_handles_labels()
     fig.set_layout_engine("constrained")
     if handles:
-        fig.legend(handles, labels, loc="outside lower center" if below else "outside right upper",
-                   ncol=3 if below else 1, fontsize=7)
+        fig.legend(
+            handles,
+            labels,
+            loc="outside lower center" if below else "outside right upper",
+            ncol=3 if below else 1,
+            fontsize=7,
+        )
 
 
 def _run_x(out: Path, run_ids) -> np.ndarray | None:
@@ -138,8 +150,13 @@ def plot_overlay(study: Study, case: str, pts: pd.DataFrame, out: Path) -> Path:
             continue
         path = pd.read_csv(path_csv)
         for j, (_, br) in enumerate(path.groupby("branch", sort=False)):
-            ax.plot(br["x_mm"], br["y_mm"], color=COLORS[i % len(COLORS)], lw=1.6,
-                    label=f"{label} ({r['status'].iloc[0]})" if j == 0 else None)
+            ax.plot(
+                br["x_mm"],
+                br["y_mm"],
+                color=COLORS[i % len(COLORS)],
+                lw=1.6,
+                label=f"{label} ({r['status'].iloc[0]})" if j == 0 else None,
+            )
     h, m = pts["horizon_mm"].iloc[0], pts["m"].iloc[0]
     ax.set_title(f"{case}: crack paths, delta = {h:g} mm, m = {m:g}")
     x0, y0, x1, y1 = _bounds_mm(sc.cfg)
@@ -153,8 +170,15 @@ def draw_damage(ax, grid: NodeGrid, damage: np.ndarray, cfg=None, x: np.ndarray 
     """A damage field on its node grid (mm), 0 to 1, with the specimen outline when ``cfg`` is given and the
     constrained and loaded sets when ``x`` (node positions, m) is given too."""
     img = grid.image(np.asarray(damage, float))
-    im = ax.imshow(img, origin="lower", extent=tuple(v * 1e3 for v in grid.extent()), cmap="inferno", vmin=0.0,
-                   vmax=1.0, interpolation="nearest")
+    im = ax.imshow(
+        img,
+        origin="lower",
+        extent=tuple(v * 1e3 for v in grid.extent()),
+        cmap="inferno",
+        vmin=0.0,
+        vmax=1.0,
+        interpolation="nearest",
+    )
     if cfg is not None:
         _draw_specimen(ax, cfg)
         draw_sets(ax, cfg, x)
@@ -174,8 +198,10 @@ def plot_damage(study: Study, case: str, row: pd.Series, out: Path) -> Path | No
     fig, (ax,) = _figure(study)
     im = draw_damage(ax, grid, arrays["damage"], study.cases[case].cfg, arrays["x"])
     fig.colorbar(im, ax=ax, label="damage", shrink=0.8)
-    ax.set_title(f"{case} / {row['label']}: damage ({row['status']}), delta = {row['horizon_mm']:g} mm, "
-                 f"m = {row['m']:g}", fontsize=9)
+    ax.set_title(
+        f"{case} / {row['label']}: damage ({row['status']}), delta = {row['horizon_mm']:g} mm, m = {row['m']:g}",
+        fontsize=9,
+    )
     _outside_legend(fig, ax, below=True)
     dest = out / case / f"damage_{row['label']}.png"
     _save(fig, dest, study.cfg.outputs.dpi)
@@ -199,8 +225,13 @@ def draw_load_curves(ax, curves: list[tuple[str, str, np.ndarray, np.ndarray]], 
 
     if experiment is not None:
         s = peak(experiment.displacement_m, experiment.force_N)[2]
-        ax.plot(s * experiment.displacement_m * 1e3, s * experiment.force_N, "k--", lw=1.8,
-                label=_wrap(f"experiment ({experiment.source})"))
+        ax.plot(
+            s * experiment.displacement_m * 1e3,
+            s * experiment.force_N,
+            "k--",
+            lw=1.8,
+            label=_wrap(f"experiment ({experiment.source})"),
+        )
     else:
         s = next((peak(d, F)[2] for _, _, d, F in curves if len(F)), 1.0)
     for label, color, d, F in curves:
@@ -223,8 +254,9 @@ def plot_load_displacement(study: Study, case: str, pts: pd.DataFrame, out: Path
         r = pts[(pts["label"] == label) & pts["status"].isin(["ok", "unstable"])]
         hist = out / "runs" / str(r["run_id"].iloc[0]) / "history.csv" if len(r) else None
         if hist is not None and hist.is_file():
-            curves.append((f"{label} ({r['status'].iloc[0]})", COLORS[i % len(COLORS)],
-                           *run_curve(pd.read_csv(hist), *sc.load)))
+            curves.append(
+                (f"{label} ({r['status'].iloc[0]})", COLORS[i % len(COLORS)], *run_curve(pd.read_csv(hist), *sc.load))
+            )
     if not curves:
         return None
     fig, (ax,) = _figure(study)
@@ -236,8 +268,9 @@ def plot_load_displacement(study: Study, case: str, pts: pd.DataFrame, out: Path
     return dest
 
 
-def plot_damage_evolution(run_dir: Path, cfg, dest: Path | None = None, *, frames: int = 5, dpi: int = 100,
-                          width_in: float = 12.0) -> Path | None:
+def plot_damage_evolution(
+    run_dir: Path, cfg, dest: Path | None = None, *, frames: int = 5, dpi: int = 100, width_in: float = 12.0
+) -> Path | None:
     """damage_evolution.png of a run folder: ``frames`` damage snapshots evenly spread in time, the last one last."""
     r = read_result(run_dir)
     times = np.asarray(r.get("snap_time", np.zeros(0)), float)
@@ -258,8 +291,9 @@ def plot_damage_evolution(run_dir: Path, cfg, dest: Path | None = None, *, frame
     return dest
 
 
-def plot_run_load_displacement(run_dir: Path, observable: tuple[str, str], dest: Path | None = None,
-                               experiment=None, dpi: int = 100) -> Path | None:
+def plot_run_load_displacement(
+    run_dir: Path, observable: tuple[str, str], dest: Path | None = None, experiment=None, dpi: int = 100
+) -> Path | None:
     """load_displacement.png of one run folder from its history.csv (``pdfail export RUN --figures``)."""
     from ..analysis.load_displacement import run_curve
 
@@ -323,10 +357,15 @@ def _conv_metric(df: pd.DataFrame, rank_by: list[str]) -> str:
 
 def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> Path | None:
     tags = sub["sweep"].str.split(";")
-    panels = [(t, xcol, xlab) for t, xcol, xlab in (("delta", "horizon_mm", "horizon delta (mm)"),
-                                                     ("m", "m", "m-ratio delta/dx"),
-                                                     ("explicit", "dx_mm", "grid spacing dx (mm)"))
-              if tags.apply(lambda ts, t=t: t in ts).any()]
+    panels = [
+        (t, xcol, xlab)
+        for t, xcol, xlab in (
+            ("delta", "horizon_mm", "horizon delta (mm)"),
+            ("m", "m", "m-ratio delta/dx"),
+            ("explicit", "dx_mm", "grid spacing dx (mm)"),
+        )
+        if tags.apply(lambda ts, t=t: t in ts).any()
+    ]
     if not panels:
         return None
     fig, axes = _figure(study, len(panels))
@@ -339,8 +378,13 @@ def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> P
         metric = _conv_metric(d, list(study.cfg.outputs.rank_by))
         for i, label in enumerate(study.labels):
             r = d[(d["label"] == label) & d["status"].isin(["ok", "unstable"])].sort_values(xcol)
-            ax.plot(r[xcol], pd.to_numeric(r[metric], errors="coerce").abs(), "o-", color=COLORS[i % len(COLORS)],
-                    label=label)
+            ax.plot(
+                r[xcol],
+                pd.to_numeric(r[metric], errors="coerce").abs(),
+                "o-",
+                color=COLORS[i % len(COLORS)],
+                label=label,
+            )
         ax.set_xlabel(xlab)
         ax.set_ylabel(metric.replace("_", " "))
         ax.set_title(f"{tag}-convergence", fontsize=10)

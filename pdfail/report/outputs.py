@@ -3,6 +3,7 @@
 Figures are drawn by :mod:`pdfail.report.figures` (the only matplotlib user); a figure that fails is a warning
 in the report, never a lost table. report.md says "incomplete" until every run has finished.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -37,16 +38,22 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
         if oc.overlay:
             jobs.append(partial(plot_overlay, study, case, pts, out))
         if oc.damage_maps:
-            jobs += [partial(plot_damage, study, case, r, out) for _, r in pts.iterrows()
-                     if r["status"] in ("ok", "unstable")]
+            jobs += [
+                partial(plot_damage, study, case, r, out)
+                for _, r in pts.iterrows()
+                if r["status"] in ("ok", "unstable")
+            ]
         if oc.convergence:
             jobs.append(partial(plot_convergence, study, case, sub, out))
         if oc.load_displacement:
             jobs.append(partial(plot_load_displacement, study, case, pts, out))
         in_report = len(jobs)  # the per-run strips below stay in their run folders
         if oc.damage_evolution:
-            jobs += [partial(plot_damage_evolution, out / "runs" / str(r.run_id), study.cases[case].cfg,
-                             dpi=oc.dpi) for r in sub.itertuples() if r.status in ("ok", "unstable")]
+            jobs += [
+                partial(plot_damage_evolution, out / "runs" / str(r.run_id), study.cases[case].cfg, dpi=oc.dpi)
+                for r in sub.itertuples()
+                if r.status in ("ok", "unstable")
+            ]
         for k, job in enumerate(jobs):
             try:
                 p = job()
@@ -56,7 +63,9 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
             if p is not None and k < in_report:
                 figs[case].append(p)
     fast = df[pd.to_numeric(df["max_tip_speed_over_cR"], errors="coerce") > 1.0]
-    warnings += [f"{r.run_id}: crack tip faster than the Rayleigh speed ({r.max_tip_speed_over_cR:.2f} cR)"
-                 for r in fast.itertuples()]
+    warnings += [
+        f"{r.run_id}: crack tip faster than the Rayleigh speed ({r.max_tip_speed_over_cR:.2f} cR)"
+        for r in fast.itertuples()
+    ]
     write_text(out / "report.md", render_report(study, df, comp, figs, warnings, out))
     return df

@@ -1,4 +1,5 @@
 """Study tables: summary.csv (one row per run), the progress report, and comparison.csv (criteria side by side)."""
+
 from __future__ import annotations
 
 import math
@@ -11,8 +12,17 @@ from ..analysis.metrics import wrap180
 from ..io.files import write_text
 from ..study.expand import SUMMARY_COLUMNS, Study
 
-COMPARE_METRICS = ("status", "mean_deviation_mm", "hausdorff_mm", "kink_angle_deg", "kink_angle_error_deg",
-                   "max_tip_speed_over_cR", "crack_length_mm", "peak_force_N", "peak_force_error_pct")
+COMPARE_METRICS = (
+    "status",
+    "mean_deviation_mm",
+    "hausdorff_mm",
+    "kink_angle_deg",
+    "kink_angle_error_deg",
+    "max_tip_speed_over_cR",
+    "crack_length_mm",
+    "peak_force_N",
+    "peak_force_error_pct",
+)
 
 
 def summary_frame(study: Study, rows: dict[str, dict[str, Any]]) -> pd.DataFrame:
@@ -31,8 +41,11 @@ def write_progress(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> 
     """summary.csv with pending rows, and a report.md that says the study is incomplete."""
     df = write_summary(study, out, rows)
     done = int((~df["status"].isin(["pending", "interrupted"])).sum())
-    write_text(out / "report.md", f"# Study {study.cfg.name}\n\n**Status: incomplete** - {done} of {len(df)} runs "
-                                  "finished. See [summary.csv](summary.csv); pending runs have status `pending`.\n")
+    write_text(
+        out / "report.md",
+        f"# Study {study.cfg.name}\n\n**Status: incomplete** - {done} of {len(df)} runs "
+        "finished. See [summary.csv](summary.csv); pending runs have status `pending`.\n",
+    )
 
 
 def comparison_rows(df: pd.DataFrame) -> pd.DataFrame:
@@ -63,10 +76,15 @@ def comparison_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
             continue
         pts = comparison_rows(sub)
         best, by = best_criterion(pts, list(study.cfg.outputs.rank_by))
-        rec: dict[str, Any] = {"case": case, "horizon_mm": pts["horizon_mm"].iloc[0], "m": pts["m"].iloc[0],
-                               "reference_kind": pts["reference_kind"].iloc[0],
-                               "reference_kink_angle_deg": pd.to_numeric(pts["reference_kink_angle_deg"]).max(),
-                               "best_criterion": best, "best_by": by}
+        rec: dict[str, Any] = {
+            "case": case,
+            "horizon_mm": pts["horizon_mm"].iloc[0],
+            "m": pts["m"].iloc[0],
+            "reference_kind": pts["reference_kind"].iloc[0],
+            "reference_kink_angle_deg": pd.to_numeric(pts["reference_kink_angle_deg"]).max(),
+            "best_criterion": best,
+            "best_by": by,
+        }
         for label in study.labels:
             r = pts[pts["label"] == label]
             for metric in COMPARE_METRICS:
@@ -77,8 +95,15 @@ def comparison_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
 
 
 #: Metrics of the lattice band: spread over the rotations of a specimen (kink angle in the specimen's frame).
-BAND_METRICS = ("mean_deviation_mm", "hausdorff_mm", "kink_specimen_deg", "kink_angle_error_deg", "path_length_ratio",
-                "crack_length_mm", "initiation_time_s")
+BAND_METRICS = (
+    "mean_deviation_mm",
+    "hausdorff_mm",
+    "kink_specimen_deg",
+    "kink_angle_error_deg",
+    "path_length_ratio",
+    "crack_length_mm",
+    "initiation_time_s",
+)
 
 
 def lattice_offset(angle_deg: float) -> float:
@@ -106,8 +131,14 @@ def lattice_band_frame(study: Study, df: pd.DataFrame) -> pd.DataFrame:
     d["kink_specimen_deg"] = [wrap180(k) for k in kink]
     out = []
     for (specimen, label, h, m), g in d.groupby(["specimen", "label", "horizon_mm", "m"], sort=False):
-        rec: dict[str, Any] = {"specimen": specimen, "criterion": label, "horizon_mm": h, "m": m,
-                               "rotations_deg": " ".join(f"{a:g}" for a in g["rotation_deg"]), "runs": len(g)}
+        rec: dict[str, Any] = {
+            "specimen": specimen,
+            "criterion": label,
+            "horizon_mm": h,
+            "m": m,
+            "rotations_deg": " ".join(f"{a:g}" for a in g["rotation_deg"]),
+            "runs": len(g),
+        }
         for metric in BAND_METRICS:
             v = pd.to_numeric(g[metric], errors="coerce")
             lo, hi = v.min(), v.max()

@@ -101,8 +101,14 @@ def estimate_bytes(nodes: int, m: float, criterion: str) -> int:
     return int(bonds * per_bond + nodes * 400)
 
 
-def standard_plate(nodes: int, m: float, criterion: str | None, params: dict[str, Any] | None, material=None,
-                   thickness: float = THICKNESS):
+def standard_plate(
+    nodes: int,
+    m: float,
+    criterion: str | None,
+    params: dict[str, Any] | None,
+    material=None,
+    thickness: float = THICKNESS,
+):
     """Build the standard plate simulation (pdfail objects only; ``material`` defaults to :func:`bench_material`)."""
     from ..criteria.registry import get_criterion
     from ..model.discretization import discretize
@@ -144,8 +150,9 @@ def _check_memory(nodes: int, m: float, criterion: str | None) -> None:
     except Exception:  # noqa: BLE001 - psutil missing or failing: no check  # pragma: no cover
         avail = None
     if avail is not None and need > avail:
-        raise PdfailError(f"bench: {nodes} nodes at m = {m} need about {need / 2**30:.1f} GiB, "
-                          f"only {avail / 2**30:.1f} GiB available")
+        raise PdfailError(
+            f"bench: {nodes} nodes at m = {m} need about {need / 2**30:.1f} GiB, only {avail / 2**30:.1f} GiB available"
+        )
 
 
 def _advance(sim, solver: str) -> Callable[[int], None]:
@@ -161,10 +168,20 @@ def _advance(sim, solver: str) -> Callable[[int], None]:
     return relax.iterate
 
 
-def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: int = 20,
-              criterion: str | None = "critical_stretch", params: dict[str, Any] | None = None,
-              threads: int | None = None, material=None, thickness: float = THICKNESS,
-              solver: str = "explicit", history_every: int = 0) -> dict[str, Any]:
+def run_bench(
+    *,
+    nodes: int = 90_000,
+    m: float = 4.0,
+    steps: int = 200,
+    warmup: int = 20,
+    criterion: str | None = "critical_stretch",
+    params: dict[str, Any] | None = None,
+    threads: int | None = None,
+    material=None,
+    thickness: float = THICKNESS,
+    solver: str = "explicit",
+    history_every: int = 0,
+) -> dict[str, Any]:
     """Time the standard plate; ``material``/``thickness`` replace the bench's (e.g. a case file's)."""
     if nodes < 64 or steps < 1 or m < 1:
         raise PdfailError("bench needs nodes >= 64, steps >= 1 and m >= 1")
@@ -189,15 +206,26 @@ def run_bench(*, nodes: int = 90_000, m: float = 4.0, steps: int = 200, warmup: 
     peak = _peak_bytes()
     bonds = sim.model.n_bonds
     return {
-        "nodes": sim.model.n_nodes, "bonds": bonds, "m": m, "steps": steps, "seconds": seconds,
-        "threads": n_threads, "criterion": criterion or "none", "solver": solver,
+        "nodes": sim.model.n_nodes,
+        "bonds": bonds,
+        "m": m,
+        "steps": steps,
+        "seconds": seconds,
+        "threads": n_threads,
+        "criterion": criterion or "none",
+        "solver": solver,
         "bond_updates_per_s": bonds * steps / seconds,
         "bytes_per_bond": round((peak - baseline) / bonds, 2),
-        "setup_s": round(setup_s, 3), "broken_pairs": sim.broken_pairs, "peak_rss_exact": exact_peak,
-        "step_s": seconds / steps, "propose_s_per_step": propose_s / steps,
-        "material": dataclasses.asdict(material), "thickness": thickness,
+        "setup_s": round(setup_s, 3),
+        "broken_pairs": sim.broken_pairs,
+        "peak_rss_exact": exact_peak,
+        "step_s": seconds / steps,
+        "propose_s_per_step": propose_s / steps,
+        "material": dataclasses.asdict(material),
+        "thickness": thickness,
         "params": sim.criterion.describe() if sim.criterion is not None else None,
-        "history_every": history_every, **paired,
+        "history_every": history_every,
+        **paired,
     }
 
 
@@ -272,6 +300,12 @@ def _paired(sim, writer, steps: int, every: int) -> dict[str, Any]:
     plain, with_ledger = (float(np.median(times[k])) for k in (False, True))
     row = float(np.median(rows)) if rows else 0.0
     ledger_pct = 100.0 * (with_ledger / plain - 1)
-    return {"step_s": plain, "step_with_ledger_s": with_ledger, "row_s": row, "rows": len(rows),
-            "bond_updates_per_s_no_history": bonds / plain, "ledger_overhead_pct": ledger_pct,
-            "history_cost_pct": ledger_pct + 100.0 * row / (every * plain)}
+    return {
+        "step_s": plain,
+        "step_with_ledger_s": with_ledger,
+        "row_s": row,
+        "rows": len(rows),
+        "bond_updates_per_s_no_history": bonds / plain,
+        "ledger_overhead_pct": ledger_pct,
+        "history_cost_pct": ledger_pct + 100.0 * row / (every * plain),
+    }

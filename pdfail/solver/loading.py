@@ -1,5 +1,6 @@
 """Boundary conditions and loads on node sets: prescribed velocity/displacement per component with a
 time function, supports, body forces and edge tractions, initial velocity."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field

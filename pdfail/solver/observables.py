@@ -23,6 +23,7 @@ integrator's error:
 With surface correction the pair forces are scaled and are no longer the derivative of U: r then carries the
 correction's work too.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -34,7 +35,6 @@ from ..model.bond_expressions import INLINE, extension
 
 if TYPE_CHECKING:  # pragma: no cover
     from .simulation import Simulation
-
 
 
 @nb.njit(**INLINE)
@@ -200,13 +200,43 @@ class EnergyLedger:
     # ---------------------------------------------------------------- hooks called by the Simulation
     def begin(self, sim: Simulation) -> None:
         cs, ls = self._c_state, self._l_state
-        _begin(self._cn, self._cc, self._ln, self._lc, sim.u, sim.v, sim.f, sim.loading.bx, sim.loading.by,
-               cs[0], cs[1], cs[2], ls[0], ls[1])
+        _begin(
+            self._cn,
+            self._cc,
+            self._ln,
+            self._lc,
+            sim.u,
+            sim.v,
+            sim.f,
+            sim.loading.bx,
+            sim.loading.by,
+            cs[0],
+            cs[1],
+            cs[2],
+            ls[0],
+            ls[1],
+        )
 
     def end(self, sim: Simulation) -> None:
         cs, ls = self._c_state, self._l_state
-        wr, wl = _end(self._cn, self._cc, self._ln, self._lc, sim.u, sim.v, sim.f, sim.loading.bx, sim.loading.by,
-                      cs[0], cs[1], cs[2], ls[0], ls[1], self.volume, sim.model.material.rho)
+        wr, wl = _end(
+            self._cn,
+            self._cc,
+            self._ln,
+            self._lc,
+            sim.u,
+            sim.v,
+            sim.f,
+            sim.loading.bx,
+            sim.loading.by,
+            cs[0],
+            cs[1],
+            cs[2],
+            ls[0],
+            ls[1],
+            self.volume,
+            sim.model.material.rho,
+        )
         self.reaction_work += wr
         self.load_work += wl
         if sim.damping > 0.0:
@@ -227,8 +257,9 @@ class EnergyLedger:
         m = sim.model
         out = np.empty(len(nodes))
         kernel = node_energy_serial if len(nodes) < SERIAL_NODES else node_energy
-        kernel(np.asarray(nodes, np.int64), m.bonds, sim.alive, m.tables, m.constants, sim.u,
-               m.energy_coefficient(), out)
+        kernel(
+            np.asarray(nodes, np.int64), m.bonds, sim.alive, m.tables, m.constants, sim.u, m.energy_coefficient(), out
+        )
         return out
 
     def strain_energy(self, sim: Simulation) -> float:

@@ -27,6 +27,7 @@ criterion is evaluated at the converged state; when it breaks bonds the state is
 criterion evaluated again, at most ``max_reequilibrations`` times per load step.
 Reductions are summed in fixed chunks, so the iterates do not depend on the thread count.
 """
+
 from __future__ import annotations
 
 import math
@@ -129,10 +130,28 @@ def fictitious_density(model: Model, alive: np.ndarray) -> np.ndarray:
     st = d.stencil
     n = d.n_nodes
     S, cx, cy, out = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    _dilatation_row_sums(d.row_ptr, d.sid, alive, st.xi_x, st.xi_y, st.length, model.s_wv, model.inv_m,
-                         model.two_f, S, cx, cy)
-    _stiffness_row_bound(d.row_ptr, d.col, d.sid, alive, st.xi_x, st.xi_y, st.length, model.s_wv, model.inv_m,
-                         model.A - model.B / 3.0, model.B, model.scf, model.use_scf, S, cx, cy, out)
+    _dilatation_row_sums(
+        d.row_ptr, d.sid, alive, st.xi_x, st.xi_y, st.length, model.s_wv, model.inv_m, model.two_f, S, cx, cy
+    )
+    _stiffness_row_bound(
+        d.row_ptr,
+        d.col,
+        d.sid,
+        alive,
+        st.xi_x,
+        st.xi_y,
+        st.length,
+        model.s_wv,
+        model.inv_m,
+        model.A - model.B / 3.0,
+        model.B,
+        model.scf,
+        model.use_scf,
+        S,
+        cx,
+        cy,
+        out,
+    )
     pos = out > 0
     out[~pos] = float(np.median(out[pos])) if pos.any() else 1.0
     return 0.25 * out
@@ -249,8 +268,7 @@ class Relaxation:
         sim = self.sim
         num, den = self._part[:, 0].sum(), self._part[:, 1].sum()
         self._c = 0.0 if first else damping_coefficient(num, den)
-        _advance(sim.f, sim.loading.bx, sim.loading.by, self.f_old, self.v, sim.u, self.lam, self.free, self._c,
-                 first)
+        _advance(sim.f, sim.loading.bx, sim.loading.by, self.f_old, self.v, sim.u, self.lam, self.free, self._c, first)
 
     def equilibrate(self) -> int:
         """ADR from the current u (zero fictitious velocity) to the tolerance; returns the iterations.
@@ -273,9 +291,11 @@ class Relaxation:
         ratio = res / ref if ref > 0 else math.inf
         if not math.isfinite(ratio):
             raise NotConvergedError(f"adr: load step {self.step + 1} diverged (non-finite residual)")
-        raise NotConvergedError(f"adr: load step {self.step + 1} did not converge within {s.max_iterations} "
-                                f"iterations (residual {ratio:.3g} > tolerance {s.tolerance:g}); raise "
-                                "solver.max_iterations or solver.load_steps")
+        raise NotConvergedError(
+            f"adr: load step {self.step + 1} did not converge within {s.max_iterations} "
+            f"iterations (residual {ratio:.3g} > tolerance {s.tolerance:g}); raise "
+            "solver.max_iterations or solver.load_steps"
+        )
 
     def load_step(self) -> LoadStep:
         """Advance one load step: predictor, prescribed motion, equilibrium, failure with re-equilibration."""
@@ -306,15 +326,21 @@ class Relaxation:
 
     def summary(self) -> dict:
         """For the run manifest: settings, load steps done, iteration and re-equilibration totals."""
-        return {**asdict(self.settings), "load_steps_done": self.step, "iterations": self.iterations,
-                "reequilibrations": self.reequilibrations}
+        return {
+            **asdict(self.settings),
+            "load_steps_done": self.step,
+            "iterations": self.iterations,
+            "reequilibrations": self.reequilibrations,
+        }
 
     # ---------------------------------------------------------------- checkpoint
     def state(self) -> dict[str, np.ndarray]:
         """What a restart needs beyond the simulation's state (at a load-step boundary)."""
-        return {"u_prev": self.u_prev.copy(),
-                "counters": np.array([self.iterations, self.reequilibrations], np.int64),
-                "norms": np.array([self.residual, self.ext_peak])}
+        return {
+            "u_prev": self.u_prev.copy(),
+            "counters": np.array([self.iterations, self.reequilibrations], np.int64),
+            "norms": np.array([self.residual, self.ext_peak]),
+        }
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         self.u_prev[:] = state["u_prev"]

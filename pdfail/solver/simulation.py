@@ -270,9 +270,16 @@ class Simulation:
                 f"displacement {umax:.3g} m exceeds the body size {self._size:.3g} m; reduce dt"
             )
 
-    def run(self, n_steps: int, *, every: int = 0, on_output: Callable[[Simulation], None] | None = None,
-            progress: Callable[[int], None] | None = None, check_every: int = 20,
-            on_step: Callable[[Simulation], None] | None = None) -> float:
+    def run(
+        self,
+        n_steps: int,
+        *,
+        every: int = 0,
+        on_output: Callable[[Simulation], None] | None = None,
+        progress: Callable[[int], None] | None = None,
+        check_every: int = 20,
+        on_step: Callable[[Simulation], None] | None = None,
+    ) -> float:
         """Advance ``n_steps``; call ``on_output`` when the step count is a multiple of ``every`` and after the
         last step, and ``on_step`` after every step. Counts are the run's (``step_count``), so a run continued
         from a checkpoint keeps the schedule of an uninterrupted one. Returns the wall time (s)."""
@@ -295,10 +302,16 @@ class Simulation:
     def state(self) -> dict[str, np.ndarray]:
         """Everything the next step depends on (copies): motion, clock, bond flags, bond work; the fields the
         step recomputes (forces, dilatation, stress) are left out. :meth:`restore` continues bit-identically."""
-        out = {"u": self.u.copy(), "v": self.v.copy(), "a": self.a.copy(), "f": self.f.copy(),
-               "alive": self.alive.copy(),
-               "clock": np.array([self.time]), "counts": np.array([self.step_count, self.broken_pairs], np.int64),
-               "ready": np.array(self._ready)}
+        out = {
+            "u": self.u.copy(),
+            "v": self.v.copy(),
+            "a": self.a.copy(),
+            "f": self.f.copy(),
+            "alive": self.alive.copy(),
+            "clock": np.array([self.time]),
+            "counts": np.array([self.step_count, self.broken_pairs], np.int64),
+            "ready": np.array(self._ready),
+        }
         if self.work is not None:
             out.update(work=self.work.copy(), e_old=self._e_old.copy(), t_old=self._t_old.copy())
         return out

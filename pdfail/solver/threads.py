@@ -5,6 +5,7 @@ Without a count: an explicit ``NUMBA_NUM_THREADS`` in the environment, else the 
 another process holds slows every step down to that core's share; one thread fewer keeps the run at the speed of
 the free cores.
 """
+
 from __future__ import annotations
 
 import os
@@ -76,8 +77,10 @@ def use_threads(n: int | None, *, field: str = "threads") -> int:
     if n is not None:
         top = int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
         if n > top:
-            raise ConfigError(f"at most {top} here (numba's pool, NUMBA_NUM_THREADS, is sized when numba is "
-                              f"first imported)", field=field)
+            raise ConfigError(
+                f"at most {top} here (numba's pool, NUMBA_NUM_THREADS, is sized when numba is first imported)",
+                field=field,
+            )
         numba.set_num_threads(n)
     else:
         numba.set_num_threads(max(1, min(default_threads(), int(numba.config.NUMBA_NUM_THREADS))))  # type: ignore[attr-defined]

@@ -10,6 +10,7 @@ config hash matches. The fits go to ``calibration.csv``, report.md and every stu
 (``calibration``), and every run of the study uses its criterion's fitted strength at its resolution
 (``FailureCriterion.with_strength``). A criterion that declares no strength runs uncalibrated.
 """
+
 from __future__ import annotations
 
 import copy
@@ -27,8 +28,23 @@ from ..io.provenance import config_hash
 from .expand import RunSpec, Study, _dry_bind, _resolve_case
 
 #: Columns of calibration.csv, in order.
-CALIBRATION_COLUMNS = ("criterion", "name", "horizon_mm", "m", "strength", "value", "observable", "achieved",
-                       "target", "unit", "rel_error", "runs", "converged", "note", "source")
+CALIBRATION_COLUMNS = (
+    "criterion",
+    "name",
+    "horizon_mm",
+    "m",
+    "strength",
+    "value",
+    "observable",
+    "achieved",
+    "target",
+    "unit",
+    "rel_error",
+    "runs",
+    "converged",
+    "note",
+    "source",
+)
 
 
 @dataclass
@@ -63,11 +79,23 @@ class CalibrationJob:
         return f"calibration/{self.label}/d{self.horizon * 1e3:.6g}mm_m{self.m:.6g}"
 
     def row(self, **values: Any) -> dict[str, Any]:
-        base = {"criterion": self.label, "name": self.criterion, "horizon_mm": self.horizon * 1e3, "m": self.m,
-                "strength": self.strength or "", "value": math.nan, "observable": self.observable,
-                "achieved": math.nan, "target": self.target / TARGET_UNITS[self.observable][self.unit],
-                "unit": self.unit, "rel_error": math.nan, "runs": 0, "converged": False, "note": "",
-                "source": self.source}
+        base = {
+            "criterion": self.label,
+            "name": self.criterion,
+            "horizon_mm": self.horizon * 1e3,
+            "m": self.m,
+            "strength": self.strength or "",
+            "value": math.nan,
+            "observable": self.observable,
+            "achieved": math.nan,
+            "target": self.target / TARGET_UNITS[self.observable][self.unit],
+            "unit": self.unit,
+            "rel_error": math.nan,
+            "runs": 0,
+            "converged": False,
+            "note": "",
+            "source": self.source,
+        }
         return {**base, **values}
 
 
@@ -79,11 +107,15 @@ def _observable_set(cal, cfg, file: str) -> tuple[str, str] | None:
         return None
     obs = (cal.load.set, cal.load.component) if cal.load is not None else load_observable(cfg)
     if obs is None:
-        raise ConfigError("the calibration case has no load observable: give calibrate.load", file=file,
-                          field="calibrate.load")
+        raise ConfigError(
+            "the calibration case has no load observable: give calibrate.load", file=file, field="calibrate.load"
+        )
     if obs[0] not in cfg.node_sets:
-        raise ConfigError(f"unknown node set {obs[0]!r}; defined: {', '.join(cfg.node_sets) or '(none)'}",
-                          file=file, field="calibrate.load.set" if cal.load is not None else "calibrate.case")
+        raise ConfigError(
+            f"unknown node set {obs[0]!r}; defined: {', '.join(cfg.node_sets) or '(none)'}",
+            file=file,
+            field="calibrate.load.set" if cal.load is not None else "calibrate.case",
+        )
     return obs
 
 
@@ -107,13 +139,34 @@ def _job(study: Study, ce, label: str, cls, base, h: float, m: float, obs, file:
         crit = _dry_bind(cls, ce.params, rcfg, file, "calibrate.case", "calibration case")
         initial = crit.resolved_strength
         if initial is None or not initial > 0:
-            raise ConfigError(f"criterion {label!r} has no value of {cls.strength} on the calibration case: "
-                              f"give calibrate.initial.{label}", file=file, field="calibrate.initial")
+            raise ConfigError(
+                f"criterion {label!r} has no value of {cls.strength} on the calibration case: "
+                f"give calibrate.initial.{label}",
+                file=file,
+                field="calibrate.initial",
+            )
     if cls.strength is not None:
         cls.with_strength(ce.params, initial)
-    return CalibrationJob(study.cfg.name, label, ce.name, cls.strength, dict(ce.params), h, m,
-                          rcfg.model_dump(mode="json"), cfile, float(initial or 0.0), cal.observable, obs,
-                          cal.target_si, cal.target.unit, cal.target.source, cal.factor, cal.tolerance, cal.max_runs)
+    return CalibrationJob(
+        study.cfg.name,
+        label,
+        ce.name,
+        cls.strength,
+        dict(ce.params),
+        h,
+        m,
+        rcfg.model_dump(mode="json"),
+        cfile,
+        float(initial or 0.0),
+        cal.observable,
+        obs,
+        cal.target_si,
+        cal.target.unit,
+        cal.target.source,
+        cal.factor,
+        cal.tolerance,
+        cal.max_runs,
+    )
 
 
 def plan_calibration(study: Study, crits: list, registry: Any, dirs: list[Path]) -> list[CalibrationJob]:
@@ -123,18 +176,23 @@ def plan_calibration(study: Study, crits: list, registry: Any, dirs: list[Path])
     file = str(study.path)
     for key in cal.initial:
         if key not in study.labels:
-            raise ConfigError(f"{key!r} is not a criterion label of the study; labels: {', '.join(study.labels)}",
-                              file=file, field=f"calibrate.initial.{key}")
+            raise ConfigError(
+                f"{key!r} is not a criterion label of the study; labels: {', '.join(study.labels)}",
+                file=file,
+                field=f"calibrate.initial.{key}",
+            )
     for ce, label in crits:
         if label in cal.initial and registry[ce.name].strength is None:
-            raise ConfigError(f"criterion {ce.name!r} declares no strength to calibrate", file=file,
-                              field=f"calibrate.initial.{label}")
+            raise ConfigError(
+                f"criterion {ce.name!r} declares no strength to calibrate",
+                file=file,
+                field=f"calibrate.initial.{label}",
+            )
     entry = CaseEntry(case=cal.case) if isinstance(cal.case, str) else cal.case
     base = _resolve_case(entry, "calibrate.case", dirs, study.path.parent, file)
     obs = _observable_set(cal, base[0], file)
     points = sorted({(round(r.horizon, 12), round(r.m, 9)): (r.horizon, r.m) for r in study.runs}.values())
-    return [_job(study, ce, label, registry[ce.name], base, h, m, obs, file)
-            for ce, label in crits for h, m in points]
+    return [_job(study, ce, label, registry[ce.name], base, h, m, obs, file) for ce, label in crits for h, m in points]
 
 
 # ---------------------------------------------------------------- one fit (in a worker)
@@ -182,8 +240,10 @@ def calibrate_job(job: CalibrationJob, out: str, resume: bool, threads: int | st
         rdir = folder / f"run{len(reused):02d}"
         reused.append(resume and _reusable(rdir, chash))
         if not reused[-1]:
-            extra = {"study": job.study, "calibration_run": {"criterion_label": job.label,
-                                                             "strength": job.strength, "value": value}}
+            extra = {
+                "study": job.study,
+                "calibration_run": {"criterion_label": job.label, "strength": job.strength, "value": value},
+            }
             man = run_case(cfg, rdir, file=job.case_file, progress=False, extra_manifest=extra).manifest
             if man["status"] != "ok":
                 raise PdfailError(f"calibration run {rdir.name} {man['status']}: {man.get('error', '')}")
@@ -193,14 +253,20 @@ def calibrate_job(job: CalibrationJob, out: str, resume: bool, threads: int | st
         return obs
 
     try:
-        fit = fit_strength(evaluate, job.initial, job.target, factor=job.factor, tolerance=job.tolerance,
-                           max_runs=job.max_runs)
+        fit = fit_strength(
+            evaluate, job.initial, job.target, factor=job.factor, tolerance=job.tolerance, max_runs=job.max_runs
+        )
     except Exception as exc:  # noqa: BLE001 - a failing calibration is a row, not a lost study
         return job.row(runs=len(reused), note=f"failed: {_one_line(exc)}")
     scale = TARGET_UNITS[job.observable][job.unit]
-    return job.row(value=fit.value, achieved=fit.achieved / scale, rel_error=fit.achieved / job.target - 1.0,
-                   runs=fit.runs, converged=fit.converged,
-                   note="; ".join(filter(None, [fit.note, f"{sum(reused)} runs reused" if any(reused) else ""])))
+    return job.row(
+        value=fit.value,
+        achieved=fit.achieved / scale,
+        rel_error=fit.achieved / job.target - 1.0,
+        runs=fit.runs,
+        converged=fit.converged,
+        note="; ".join(filter(None, [fit.note, f"{sum(reused)} runs reused" if any(reused) else ""])),
+    )
 
 
 # ---------------------------------------------------------------- the stage (in the parent)
@@ -212,8 +278,10 @@ def write_calibration_csv(out: Path, rows: list[dict[str, Any]]) -> None:
 
 def calibrate_study(study: Study, out: Path, ex, resume: bool, say: Callable[[str], None]) -> Study:
     """Run every fit (in parallel on ``ex``), write calibration.csv and return the study with calibrated runs."""
-    rows = {j.key: j.row(note="uncalibrated: the criterion declares no strength" if j.strength is None
-                         else "pending") for j in study.calibration}
+    rows = {
+        j.key: j.row(note="uncalibrated: the criterion declares no strength" if j.strength is None else "pending")
+        for j in study.calibration
+    }
     todo = [j for j in study.calibration if j.strength is not None]
     if todo:
         ex.start(len(todo))
@@ -227,9 +295,11 @@ def calibrate_study(study: Study, out: Path, ex, resume: bool, say: Callable[[st
                 except Exception as exc:  # noqa: BLE001 - a lost worker fails one fit
                     rows[j.key] = j.row(note=f"failed: {type(exc).__name__}: {exc}")
                 r = rows[j.key]
-                say(f"calibration {j.label} at delta {j.horizon * 1e3:g} mm, m {j.m:g}: {j.strength} = "
+                say(
+                    f"calibration {j.label} at delta {j.horizon * 1e3:g} mm, m {j.m:g}: {j.strength} = "
                     f"{r['value']:.4g} ({r['achieved']:.4g} / {r['target']:.4g} {j.unit}, {r['runs']} runs"
-                    f"{', converged' if r['converged'] else ', NOT converged'}{'; ' + r['note'] if r['note'] else ''})")
+                    f"{', converged' if r['converged'] else ', NOT converged'}{'; ' + r['note'] if r['note'] else ''})"
+                )
                 write_calibration_csv(out, list(rows.values()))
         except KeyboardInterrupt:
             ex.close(cancel=True)
@@ -254,11 +324,17 @@ def apply_calibration(study: Study, rows: list[dict[str, Any]]) -> Study:
             continue
         data = copy.deepcopy(spec.case_data)
         if fit["strength"] and math.isfinite(fit["value"]):
-            data["criterion"]["params"] = registry[spec.criterion].with_strength(data["criterion"]["params"],
-                                                                                 fit["value"])
+            data["criterion"]["params"] = registry[spec.criterion].with_strength(
+                data["criterion"]["params"], fit["value"]
+            )
             data = parse_case(data, file=spec.case_file).model_dump(mode="json")
-        keep = ("strength", "value", "observable", "achieved", "target", "unit", "runs", "converged", "note",
-                "source")
-        runs.append(replace(spec, case_data=data, config_hash=config_hash(data),
-                            extra_manifest={**spec.extra_manifest, "calibration": {k: fit[k] for k in keep}}))
+        keep = ("strength", "value", "observable", "achieved", "target", "unit", "runs", "converged", "note", "source")
+        runs.append(
+            replace(
+                spec,
+                case_data=data,
+                config_hash=config_hash(data),
+                extra_manifest={**spec.extra_manifest, "calibration": {k: fit[k] for k in keep}},
+            )
+        )
     return replace(study, runs=runs, calibration_rows=rows)

@@ -5,6 +5,7 @@ tasks running now, when it knows) and ``close(cancel)``, and
 reports ``workers``, numba ``threads`` per worker and ``why`` it chose them (:func:`plan`: ``--threads``, else an
 explicit ``NUMBA_NUM_THREADS``, else the cores shared between the workers).
 """
+
 from __future__ import annotations
 
 import os
@@ -64,8 +65,14 @@ class Plan:
     why: str
 
 
-def plan(cores: int, workers: int | None, tasks: int, threads: int | None = None,
-         env: int | None = None, free: int | None = None) -> Plan:
+def plan(
+    cores: int,
+    workers: int | None,
+    tasks: int,
+    threads: int | None = None,
+    env: int | None = None,
+    free: int | None = None,
+) -> Plan:
     """Workers and numba threads per worker.
 
     Threads come from ``threads`` (``--threads``), else ``env`` (an explicit ``NUMBA_NUM_THREADS``), else the
@@ -98,8 +105,12 @@ def plan(cores: int, workers: int | None, tasks: int, threads: int | None = None
 
 def _broke(inner: Future | None) -> bool:
     """True when an attempt ended because its pool broke (a worker died)."""
-    return (inner is not None and inner.done() and not inner.cancelled()
-            and isinstance(inner.exception(), BrokenProcessPool))
+    return (
+        inner is not None
+        and inner.done()
+        and not inner.cancelled()
+        and isinstance(inner.exception(), BrokenProcessPool)
+    )
 
 
 def _pass_on(outer: Future, inner: Future) -> None:
@@ -153,8 +164,9 @@ class LocalExecutor:
         # the resource tracker starts with the pool's first queue: it gets the safe sys.path too
         markers: str = self.markers or ""
         with spawn_environment(NUMBA_NUM_THREADS=str(self.threads)):
-            self.pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"), initializer=worker_init,
-                                            initargs=(os.getpid(), markers))
+            self.pool = ProcessPoolExecutor(
+                self.workers, mp_context=get_context("spawn"), initializer=worker_init, initargs=(os.getpid(), markers)
+            )
 
     def start(self, tasks: int) -> None:
         p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads(), _free(tasks))
@@ -250,8 +262,13 @@ class DaskExecutor:
 
     name = "dask"
 
-    def __init__(self, workers: int | None = None, scheduler: str | None = None, processes: bool = True,
-                 threads: int | None = None):
+    def __init__(
+        self,
+        workers: int | None = None,
+        scheduler: str | None = None,
+        processes: bool = True,
+        threads: int | None = None,
+    ):
         self.requested, self.scheduler, self.processes = workers, scheduler, processes
         self.requested_threads = threads
         self.client: Any = None  # dask.distributed.Client once started
@@ -267,18 +284,29 @@ class DaskExecutor:
             try:
                 self.client = Client(self.scheduler, timeout=f"{SCHEDULER_TIMEOUT_S}s")
             except (OSError, TimeoutError, ValueError) as exc:
-                raise PdfailError(f"cannot reach the Dask scheduler at {self.scheduler} "
-                                  f"within {SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})") from None
+                raise PdfailError(
+                    f"cannot reach the Dask scheduler at {self.scheduler} "
+                    f"within {SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})"
+                ) from None
             self.workers = len(self.client.scheduler_info().get("workers", {}))
             self.threads = self.requested_threads or "auto"
-            self.why = ("threads from --threads" if self.requested_threads else
-                        "one per task slot of each worker (its --nthreads), or the worker's NUMBA_NUM_THREADS")
+            self.why = (
+                "threads from --threads"
+                if self.requested_threads
+                else "one per task slot of each worker (its --nthreads), or the worker's NUMBA_NUM_THREADS"
+            )
             return
         p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads(), _free(tasks))
         kw: dict[str, Any] = {"env": {"NUMBA_NUM_THREADS": str(p.threads)}} if self.processes else {}
         with spawn_environment():  # its worker processes, too, do not import from the current folder
-            self.cluster = LocalCluster(n_workers=p.workers, threads_per_worker=1, processes=self.processes,
-                                        dashboard_address=None, silence_logs=40, **kw)
+            self.cluster = LocalCluster(
+                n_workers=p.workers,
+                threads_per_worker=1,
+                processes=self.processes,
+                dashboard_address=None,
+                silence_logs=40,
+                **kw,
+            )
         self.client = Client(self.cluster)
         self.workers, self.threads, self.why = p.workers, p.threads, p.why
 
@@ -302,8 +330,14 @@ class DaskExecutor:
         self.client = self.cluster = None
 
 
-def make_executor(kind: str, *, workers: int | None = None, scheduler: str | None = None,
-                  processes: bool = True, threads: int | None = None):
+def make_executor(
+    kind: str,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    processes: bool = True,
+    threads: int | None = None,
+):
     if kind == "local":
         if scheduler:
             raise PdfailError("--scheduler needs --executor dask")
@@ -311,5 +345,3 @@ def make_executor(kind: str, *, workers: int | None = None, scheduler: str | Non
     if kind == "dask":
         return DaskExecutor(workers, scheduler, processes, threads)
     raise PdfailError(f"unknown executor {kind!r}; known: local, dask")
-
-

@@ -5,6 +5,7 @@ its resolution sweeps; :func:`load_study` checks everything that can be checked 
 files, criterion names and parameters, overridden discretisations, reference paths) and returns a
 :class:`Study` whose ``runs`` are picklable :class:`RunSpec` objects. SI units, as in case files.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,13 +28,39 @@ from ..io.provenance import config_hash
 
 #: Columns of summary.csv, in order.
 SUMMARY_COLUMNS = (
-    "study", "run_id", "case", "criterion", "label", "sweep", "rotation_deg", "horizon_mm", "m", "dx_mm", "nodes",
-    "bonds", "steps", "wall_s", "status", "error", "reference_kind", "mean_deviation_mm", "hausdorff_mm",
-    "kink_angle_deg", "reference_kink_angle_deg", "kink_angle_error_deg", "path_length_ratio", "initiation_time_s",
-    "max_tip_speed_over_cR", "crack_length_mm", "peak_force_N", "displacement_at_peak_mm", "peak_force_error_pct",
+    "study",
+    "run_id",
+    "case",
+    "criterion",
+    "label",
+    "sweep",
+    "rotation_deg",
+    "horizon_mm",
+    "m",
+    "dx_mm",
+    "nodes",
+    "bonds",
+    "steps",
+    "wall_s",
+    "status",
+    "error",
+    "reference_kind",
+    "mean_deviation_mm",
+    "hausdorff_mm",
+    "kink_angle_deg",
+    "reference_kink_angle_deg",
+    "kink_angle_error_deg",
+    "path_length_ratio",
+    "initiation_time_s",
+    "max_tip_speed_over_cR",
+    "crack_length_mm",
+    "peak_force_N",
+    "displacement_at_peak_mm",
+    "peak_force_error_pct",
     "config_hash",
 )
-METRIC_KEYS = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("mean_deviation_mm"):SUMMARY_COLUMNS.index("config_hash")]
+METRIC_KEYS = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("mean_deviation_mm") : SUMMARY_COLUMNS.index("config_hash")]
+
 
 @dataclass
 class RunSpec:
@@ -61,10 +88,20 @@ class RunSpec:
 
     def base_row(self) -> dict[str, Any]:
         row: dict[str, Any] = dict.fromkeys(SUMMARY_COLUMNS, "")
-        row.update(study=self.study, run_id=self.run_id, case=self.case, criterion=self.criterion,
-                   label=self.label, sweep=self.sweep, rotation_deg=self.rotation_deg, horizon_mm=self.horizon * 1e3,
-                   m=self.m,
-                   dx_mm=self.dx * 1e3, status="pending", config_hash=self.config_hash)
+        row.update(
+            study=self.study,
+            run_id=self.run_id,
+            case=self.case,
+            criterion=self.criterion,
+            label=self.label,
+            sweep=self.sweep,
+            rotation_deg=self.rotation_deg,
+            horizon_mm=self.horizon * 1e3,
+            m=self.m,
+            dx_mm=self.dx * 1e3,
+            status="pending",
+            config_hash=self.config_hash,
+        )
         for k in METRIC_KEYS:
             row[k] = math.nan
         row["reference_kind"] = reference_label(self.reference)
@@ -120,8 +157,7 @@ def _case_path(name: str, dirs: list[Path], study_dir: Path, file: str, field: s
     found = find_by_name(name, dirs, "case")
     if found is None:
         known = sorted({p.stem for p in files_of_kind(dirs, "case")})
-        raise ConfigError(f"unknown case {name!r}; known cases: {', '.join(known) or '(none)'}", file=file,
-                          field=field)
+        raise ConfigError(f"unknown case {name!r}; known cases: {', '.join(known) or '(none)'}", file=file, field=field)
     return found
 
 
@@ -132,8 +168,9 @@ def _deep_update(base: dict, upd: dict) -> dict:
     return out
 
 
-def _resolve_case(entry: CaseEntry, where: str, dirs: list[Path], study_dir: Path,
-                  file: str) -> tuple[CaseCfg, str | None]:
+def _resolve_case(
+    entry: CaseEntry, where: str, dirs: list[Path], study_dir: Path, file: str
+) -> tuple[CaseCfg, str | None]:
     if entry.inline is not None:
         data, cfile = entry.inline, file
     else:
@@ -189,8 +226,12 @@ def _reference(entry: CaseEntry, cfg: CaseCfg, cfile: str | None, study_dir: Pat
             raise ConfigError(f"reference file {ref!r} not found", file=file, field=f"cases.{i}.reference")
     else:  # references/<case>.yaml or references/<case>_*.yaml; experiment before simulation before theory
         roots = list(dict.fromkeys([study_dir.resolve()] + ([Path(cfile).resolve().parent.parent] if cfile else [])))
-        found = [p for r in roots for p in [r / "references" / f"{cfg.name}.yaml",
-                                            *sorted((r / "references").glob(f"{cfg.name}_*.yaml"))] if p.is_file()]
+        found = [
+            p
+            for r in roots
+            for p in [r / "references" / f"{cfg.name}.yaml", *sorted((r / "references").glob(f"{cfg.name}_*.yaml"))]
+            if p.is_file()
+        ]
         refs = [_load_ref(p, cfg) for p in found]
         order = {"experiment": 0, "simulation": 1, "theory": 2}
         return min(refs, key=lambda r: order.get(r.kind, 3)) if refs else None
@@ -238,9 +279,12 @@ def _analysis_hash(reference: Any, threshold: float, sc: StudyCase | None = None
     if reference is not None:
         pts = getattr(reference, "points_mm", None)
         fd = getattr(reference, "force_displacement", None)
-        ref = {"kind": reference_label(reference), "kink": getattr(reference, "kink_angle_deg", None),
-               "points": None if pts is None else [[float(a) for a in p] for p in pts],
-               "peak_force_N": None if fd is None else fd.peak_force_N}
+        ref = {
+            "kind": reference_label(reference),
+            "kink": getattr(reference, "kink_angle_deg", None),
+            "points": None if pts is None else [[float(a) for a in p] for p in pts],
+            "peak_force_N": None if fd is None else fd.peak_force_N,
+        }
     extra = {} if sc is None else {"load": sc.load, "analysis_time": sc.analysis_time}
     return config_hash({"threshold": threshold, "reference": ref, "analysis_version": ANALYSIS_VERSION, **extra})
 
@@ -248,10 +292,14 @@ def _analysis_hash(reference: Any, threshold: float, sc: StudyCase | None = None
 def _load_observable(cfg: CaseCfg, entry: CaseEntry, reference: Any, file: str, i: int) -> CaseCfg:
     """The case with its load observable made explicit when a reference curve names it; errors when the
     observable's set is unknown or the reference's curve is for another set or component."""
+
     def check_set(obs: tuple[str, str] | None, where: str) -> None:
         if obs is not None and obs[0] not in cfg.node_sets:
-            raise ConfigError(f"unknown node set {obs[0]!r} for the load observable; defined: "
-                              f"{', '.join(cfg.node_sets) or '(none)'}", file=file, field=where)
+            raise ConfigError(
+                f"unknown node set {obs[0]!r} for the load observable; defined: {', '.join(cfg.node_sets) or '(none)'}",
+                file=file,
+                field=where,
+            )
 
     check_set(load_observable(cfg), f"cases.{i}.load.set" if entry.load is not None else f"cases.{i}")
     fd = getattr(reference, "force_displacement", None)
@@ -261,9 +309,13 @@ def _load_observable(cfg: CaseCfg, entry: CaseEntry, reference: Any, file: str, 
             load = LoadObservableCfg(set=fd.set, component=fd.component)
             cfg = cfg.model_copy(update={"output": cfg.output.model_copy(update={"load": load})})
         elif (cfg.output.load.set, cfg.output.load.component) != (fd.set, fd.component):
-            raise ConfigError(f"the reference's force_displacement curve is for set {fd.set!r} component "
-                              f"{fd.component}, the case's load observable is set {cfg.output.load.set!r} "
-                              f"component {cfg.output.load.component}", file=file, field=f"cases.{i}.reference")
+            raise ConfigError(
+                f"the reference's force_displacement curve is for set {fd.set!r} component "
+                f"{fd.component}, the case's load observable is set {cfg.output.load.set!r} "
+                f"component {cfg.output.load.component}",
+                file=file,
+                field=f"cases.{i}.reference",
+            )
     return cfg
 
 
@@ -278,8 +330,9 @@ def _dry_bind(cls, params: dict, cfg: CaseCfg, file: str, field: str, case: str)
     material = cfg.material.to_material()
     try:
         stencil = make_stencil(dc.spacing, dc.horizon, dc.influence, dc.volume_correction)
-        context = CriterionContext(material, dc.horizon, dc.spacing, cfg.thickness, dc.influence, 1, stencil.size,
-                                   stencil)
+        context = CriterionContext(
+            material, dc.horizon, dc.spacing, cfg.thickness, dc.influence, 1, stencil.size, stencil
+        )
         crit = cls(cls.parse_params(params))
         call_bind(crit, context)
         return crit  # bound: its resolved_strength is known
@@ -298,14 +351,18 @@ def _criteria(cfg: StudyCfg, registry: dict, file: str) -> list[tuple[CriterionE
     crits: list[tuple[CriterionEntry, str]] = []
     for j, ce in enumerate(cfg.criteria):
         if ce.name not in registry:
-            missing = registry.missing(ce.name) if hasattr(registry, "missing") else UnknownCriterion(ce.name,
-                                                                                                      list(registry))
+            missing = (
+                registry.missing(ce.name) if hasattr(registry, "missing") else UnknownCriterion(ce.name, list(registry))
+            )
             raise ConfigError(str(missing), file=file, field=f"criteria.{j}.name")
         registry[ce.name].parse_params(ce.params, file=file, field=f"criteria.{j}.params")
         label = ce.label or ce.name
         if label in (lab for _, lab in crits):
-            raise ConfigError(f"duplicate criterion label {label!r}: give each entry its own label",
-                              file=file, field=f"criteria.{j}.label")
+            raise ConfigError(
+                f"duplicate criterion label {label!r}: give each entry its own label",
+                file=file,
+                field=f"criteria.{j}.label",
+            )
         crits.append((ce, label))
     return crits
 
@@ -317,8 +374,9 @@ def _case_runs(study: StudyCfg, sc: StudyCase, i: int, sweeps: list, crits, regi
     for h, m, tag in _points(sweeps, sc.base, study.base_resolution):
         for j, (ce, clabel) in enumerate(crits):
             disc = sc.cfg.discretization.model_copy(update={"horizon": h, "m": m, "dx": None})
-            data = sc.cfg.model_copy(update={"discretization": disc,
-                                             "criterion": CriterionCfg(name=ce.name, params=ce.params)})
+            data = sc.cfg.model_copy(
+                update={"discretization": disc, "criterion": CriterionCfg(name=ce.name, params=ce.params)}
+            )
             try:
                 rcfg = parse_case(data.model_dump(mode="json"), file=sc.file)
                 check_time_scale(rcfg, file=sc.file)  # refused here rather than in every worker
@@ -327,10 +385,28 @@ def _case_runs(study: StudyCfg, sc: StudyCase, i: int, sweeps: list, crits, regi
                 raise ConfigError(f"{exc} (cases.{i} at horizon {h:g} m, m {m:g})", file=file) from None
             _dry_bind(registry[ce.name], ce.params, rcfg, file, f"criteria.{j}", sc.label)
             resolved = rcfg.model_dump(mode="json")
-            runs.append(RunSpec(run_id(sc.label, clabel, h, m), study.name, sc.label, ce.name, clabel, tag, h, m,
-                                rcfg.discretization.spacing, resolved, sc.file, config_hash(resolved),
-                                sc.reference, study.outputs.threshold, ahash, sc.load, sc.analysis_time,
-                                sc.rotation_deg))
+            runs.append(
+                RunSpec(
+                    run_id(sc.label, clabel, h, m),
+                    study.name,
+                    sc.label,
+                    ce.name,
+                    clabel,
+                    tag,
+                    h,
+                    m,
+                    rcfg.discretization.spacing,
+                    resolved,
+                    sc.file,
+                    config_hash(resolved),
+                    sc.reference,
+                    study.outputs.threshold,
+                    ahash,
+                    sc.load,
+                    sc.analysis_time,
+                    sc.rotation_deg,
+                )
+            )
     return runs
 
 
@@ -357,8 +433,19 @@ def _rotations(sc: StudyCase, sweeps: list, file: str, where: str) -> list[Study
         except ConfigError as exc:
             raise ConfigError(f"{exc} (rotation {a:g} deg)", file=file, field=f"{where}.{rot[0]}") from None
         label = sc.label if a == 0 else f"{sc.label}_r{a:g}"
-        out.append(StudyCase(label, cfg, sc.file, rotate_reference(sc.reference, a, center), sc.base, sc.load,
-                             sc.analysis_time, sc.label, float(a)))
+        out.append(
+            StudyCase(
+                label,
+                cfg,
+                sc.file,
+                rotate_reference(sc.reference, a, center),
+                sc.base,
+                sc.load,
+                sc.analysis_time,
+                sc.label,
+                float(a),
+            )
+        )
     return out
 
 
@@ -381,24 +468,36 @@ def load_study(path: str | Path) -> Study:
         ccfg, cfile = _resolve_case(entry, f"cases.{i}", dirs, study_dir, file)
         label = entry.label or ccfg.name
         if not re.match(LABEL_PATTERN, label):
-            raise ConfigError(f"case name {label!r} cannot name a folder: give a label", file=file,
-                              field=f"cases.{i}.label")
+            raise ConfigError(
+                f"case name {label!r} cannot name a folder: give a label", file=file, field=f"cases.{i}.label"
+            )
         reference = _reference(entry, ccfg, cfile, study_dir, file, i)
         ccfg = _load_observable(ccfg, entry, reference, file, i)
         sweeps = entry.sweeps if entry.sweeps is not None else cfg.sweeps
         where = f"cases.{i}.sweeps" if entry.sweeps is not None else "sweeps"
-        base = StudyCase(label, ccfg, cfile, reference, (ccfg.discretization.horizon, ccfg.discretization.m_ratio),
-                         load_observable(ccfg), entry.analysis_time)
+        base = StudyCase(
+            label,
+            ccfg,
+            cfile,
+            reference,
+            (ccfg.discretization.horizon, ccfg.discretization.m_ratio),
+            load_observable(ccfg),
+            entry.analysis_time,
+        )
         for sc in _rotations(base, sweeps, file, where):
             if sc.label in cases:
-                raise ConfigError(f"duplicate case {sc.label!r}: give each entry its own label", file=file,
-                                  field=f"cases.{i}")
+                raise ConfigError(
+                    f"duplicate case {sc.label!r}: give each entry its own label", file=file, field=f"cases.{i}"
+                )
             cases[sc.label] = sc
             resolution = [s for s in sweeps if s.type != "rotation"]
             for spec in _case_runs(cfg, sc, i, resolution, crits, registry, file):
                 if any(r.run_id == spec.run_id for r in runs):
-                    raise ConfigError(f"two runs share the id {spec.run_id!r}: resolutions differ beyond 6 digits",
-                                      file=file, field=f"cases.{i}")
+                    raise ConfigError(
+                        f"two runs share the id {spec.run_id!r}: resolutions differ beyond 6 digits",
+                        file=file,
+                        field=f"cases.{i}",
+                    )
                 runs.append(spec)
     if not runs:
         raise ConfigError("the study expands to zero runs (no case, no criterion, or no resolution)", file=file)

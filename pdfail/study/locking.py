@@ -9,6 +9,7 @@
 - :func:`study_folder`: create, lock and check the folder; when the study fails before writing anything, a
   folder it created is removed again (e.g. a Dask scheduler that cannot be reached leaves nothing behind).
 """
+
 from __future__ import annotations
 
 import csv
@@ -43,10 +44,16 @@ class FolderLock:
         except BlockingIOError:
             holder = os.pread(fd, 4096, 0).decode(errors="replace")
             os.close(fd)
-            raise PdfailError(f"{self.folder}: another pdfail is writing this folder ({describe(holder)}); "
-                              "wait for it to finish or stop it, or choose another --out") from None
-        info = {"pid": os.getpid(), "host": socket.gethostname(), "command": " ".join(sys.argv),
-                "since": datetime.datetime.now().astimezone().isoformat(timespec="seconds")}
+            raise PdfailError(
+                f"{self.folder}: another pdfail is writing this folder ({describe(holder)}); "
+                "wait for it to finish or stop it, or choose another --out"
+            ) from None
+        info = {
+            "pid": os.getpid(),
+            "host": socket.gethostname(),
+            "command": " ".join(sys.argv),
+            "since": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+        }
         os.ftruncate(fd, 0)
         os.pwrite(fd, (json.dumps(info) + "\n").encode(), 0)
         self.fd = fd
@@ -103,12 +110,14 @@ def check_owner(out: Path, study: str, force: bool = False) -> None:
         if names is None:
             raise ConfigError(f"holds a summary.csv that is not a pdfail study summary; {hint}", file=str(out))
         if names - {study}:
-            raise ConfigError(f"holds study {sorted(names - {study})[0]!r} (summary.csv), not {study!r}; {hint}",
-                              file=str(out))
+            raise ConfigError(
+                f"holds study {sorted(names - {study})[0]!r} (summary.csv), not {study!r}; {hint}", file=str(out)
+            )
     others = _manifest_studies(out / "runs") - {study} if (out / "runs").is_dir() else set()
     if others:
-        raise ConfigError(f"holds runs of study {sorted(others)[0]!r} (runs/*/manifest.json), not {study!r}; {hint}",
-                          file=str(out))
+        raise ConfigError(
+            f"holds runs of study {sorted(others)[0]!r} (runs/*/manifest.json), not {study!r}; {hint}", file=str(out)
+        )
     if not summary.is_file() and (out / "report.md").is_file():
         raise ConfigError(f"holds a report.md but no study summary.csv; {hint}", file=str(out))
 

@@ -6,6 +6,7 @@ atomically after every finished run, so an interrupted study keeps its finished 
 :mod:`pdfail.study.executors`; the output folder is locked and checked by :mod:`pdfail.study.locking`; a stopped
 study marks its in-flight runs ``interrupted`` (:mod:`pdfail.study.supervision`).
 """
+
 from __future__ import annotations
 
 import math
@@ -76,21 +77,37 @@ def execute_run(spec: RunSpec, run_dir: str, mode: str = "run", threads: int | s
         if mode in ("run", "restart"):  # restart: continue from the run folder's checkpoint (pdfail.case.restart)
             from ..case.run import run_case
 
-            extra = {"study": spec.study, "run_id": spec.run_id, "criterion_label": spec.label, "sweep": spec.sweep,
-                     **spec.extra_manifest}
-            man = run_case(cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra,
-                           restart=mode == "restart").manifest
+            extra = {
+                "study": spec.study,
+                "run_id": spec.run_id,
+                "criterion_label": spec.label,
+                "sweep": spec.sweep,
+                **spec.extra_manifest,
+            }
+            man = run_case(
+                cfg, rdir, file=spec.case_file, progress=False, extra_manifest=extra, restart=mode == "restart"
+            ).manifest
         else:
             man = read_json(rdir / "manifest.json")
         t_solved = time.perf_counter()
-        row.update(nodes=man["nodes"], bonds=man["bonds"], steps=man["steps"], wall_s=man["wall_s"],
-                   dx_mm=man["dx"] * 1e3, status=man["status"], error=" ".join(str(man.get("error", "")).split()))
+        row.update(
+            nodes=man["nodes"],
+            bonds=man["bonds"],
+            steps=man["steps"],
+            wall_s=man["wall_s"],
+            dx_mm=man["dx"] * 1e3,
+            status=man["status"],
+            error=" ".join(str(man.get("error", "")).split()),
+        )
         if row["status"] not in COMPLETE:
             return row
         _analyse_into(row, spec, rdir, cfg)
         solver_s = float(man["wall_s"]) if mode != "analyse" else 0.0
-        timing = {"solver_s": solver_s, "setup_s": round(t_solved - t_enter - solver_s, 3),
-                  "analysis_s": round(time.perf_counter() - t_solved, 3)}
+        timing = {
+            "solver_s": solver_s,
+            "setup_s": round(t_solved - t_enter - solver_s, 3),
+            "analysis_s": round(time.perf_counter() - t_solved, 3),
+        }
         write_json(rdir / "row.json", {"analysis_hash": spec.analysis_hash, "row": row, "timing": timing})
     except KeyboardInterrupt:
         row.update(status="interrupted", error="interrupted by the user")
@@ -107,8 +124,9 @@ def _analyse_into(row: dict[str, Any], spec: RunSpec, rdir: Path, cfg) -> None:
         from ..analysis.run_analysis import analyse_run
 
         _, metrics = analyse_run(rdir, cfg, spec.reference, threshold=spec.threshold, time=spec.analysis_time)
-        metrics.update(load_metrics(rdir / "history.csv", spec.load,
-                                    getattr(spec.reference, "force_displacement", None)))
+        metrics.update(
+            load_metrics(rdir / "history.csv", spec.load, getattr(spec.reference, "force_displacement", None))
+        )
         for k in METRIC_KEYS:
             if k in metrics and metrics[k] is not None:
                 row[k] = float(metrics[k])
@@ -146,8 +164,14 @@ def plan_run(spec: RunSpec, run_dir: Path, resume: bool) -> tuple[str, dict[str,
 # ---------------------------------------------------------------- the study loop
 def run_record(spec: RunSpec) -> dict[str, Any]:
     """The manifest of a run whose worker was lost before it wrote one."""
-    return {"study": spec.study, "run_id": spec.run_id, "case": spec.case, "criterion": spec.criterion,
-            "criterion_label": spec.label, "config_hash": spec.config_hash}
+    return {
+        "study": spec.study,
+        "run_id": spec.run_id,
+        "case": spec.case,
+        "criterion": spec.criterion,
+        "criterion_label": spec.label,
+        "config_hash": spec.config_hash,
+    }
 
 
 def _fmt_s(s: float) -> str:
@@ -172,10 +196,19 @@ def stderr_progress(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-def run_study(study: Study, out: str | Path, *, executor: str = "local", workers: int | None = None,
-              scheduler: str | None = None, resume: bool = False, processes: bool = True,
-              threads: int | None = None, force: bool = False,
-              progress: Callable[[str], None] | None = stderr_progress) -> dict[str, dict[str, Any]]:
+def run_study(
+    study: Study,
+    out: str | Path,
+    *,
+    executor: str = "local",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    processes: bool = True,
+    threads: int | None = None,
+    force: bool = False,
+    progress: Callable[[str], None] | None = stderr_progress,
+) -> dict[str, dict[str, Any]]:
     """Run (or resume) every run of ``study`` into ``out``; returns {run_id: summary row}.
 
     ``threads``: numba threads per worker (default: an explicit NUMBA_NUM_THREADS, else cores // workers).
@@ -190,14 +223,14 @@ def run_study(study: Study, out: str | Path, *, executor: str = "local", workers
         if study.calibration:  # fit the strengths first: the runs use them (pdfail.study.calibration)
             from .calibration import calibrate_study
 
-            cal_ex = make_executor(executor, workers=workers, scheduler=scheduler, processes=processes,
-                                   threads=threads)
+            cal_ex = make_executor(executor, workers=workers, scheduler=scheduler, processes=processes, threads=threads)
             study = calibrate_study(study, folder, cal_ex, resume, progress or (lambda msg: None))
         return _run_in(study, folder, ex, resume, progress)
 
 
-def _plan(runs: dict[str, RunSpec], out: Path,
-          resume: bool) -> tuple[dict[str, dict[str, Any]], list[tuple[RunSpec, str]]]:
+def _plan(
+    runs: dict[str, RunSpec], out: Path, resume: bool
+) -> tuple[dict[str, dict[str, Any]], list[tuple[RunSpec, str]]]:
     """The rows known so far and the (run, mode) still to do: ``run``, ``restart`` (an interrupted run with a
     checkpoint of the same case continues from it instead of step 0) or ``analyse``."""
     from ..case.restart import has_checkpoint
@@ -214,8 +247,9 @@ def _plan(runs: dict[str, RunSpec], out: Path,
     return rows, todo
 
 
-def _run_in(study: Study, out: Path, ex, resume: bool,
-            progress: Callable[[str], None] | None) -> dict[str, dict[str, Any]]:
+def _run_in(
+    study: Study, out: Path, ex, resume: bool, progress: Callable[[str], None] | None
+) -> dict[str, dict[str, Any]]:
     from ..report.outputs import write_outputs
     from ..report.tables import write_progress
 
@@ -229,12 +263,16 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
     try:
         if ex is not None:  # before the first output, so that a scheduler error leaves a new folder empty
             ex.start(len(todo))
-            say(f"{study.cfg.name}: {len(todo)} runs on {ex.name} executor "
-                f"({ex.workers} workers x {ex.threads} numba threads: {ex.why})")
+            say(
+                f"{study.cfg.name}: {len(todo)} runs on {ex.name} executor "
+                f"({ex.workers} workers x {ex.threads} numba threads: {ex.why})"
+            )
         write_progress(study, out, rows)
         if ex is not None:
-            futs = {ex.submit(execute_run, spec, str(out / "runs" / spec.run_id), mode,
-                              key=f"{spec.run_id}-{mode}"): spec for spec, mode in todo}
+            futs = {
+                ex.submit(execute_run, spec, str(out / "runs" / spec.run_id), mode, key=f"{spec.run_id}-{mode}"): spec
+                for spec, mode in todo
+            }
             t0 = time.monotonic()
             for done, fut in enumerate(ex.as_completed(list(futs)), start=1):
                 spec = futs[fut]
@@ -246,16 +284,22 @@ def _run_in(study: Study, out: Path, ex, resume: bool,
                 rows[spec.run_id] = row
                 el = time.monotonic() - t0
                 write_progress(study, out, rows)
-                say(f"[{done}/{len(todo)}] {spec.run_id}: {row['status']}"
+                say(
+                    f"[{done}/{len(todo)}] {spec.run_id}: {row['status']}"
                     f"{' - ' + row['error'] if row['error'] else ''}{_run_speed(row)} | elapsed {_fmt_s(el)}, "
-                    f"ETA {_fmt_s(el / done * (len(todo) - done))}")
+                    f"ETA {_fmt_s(el / done * (len(todo) - done))}"
+                )
     except KeyboardInterrupt as exc:
         held = ex.running() if ex is not None else set()
         if ex is not None:
             ex.close(cancel=True)
             ex = None
-        mark_interrupted([(f"{s.run_id}-{mode}", out / "runs" / s.run_id, run_record(s)) for s, mode in todo], rows,
-                         held, str(exc) or "interrupted by the user")
+        mark_interrupted(
+            [(f"{s.run_id}-{mode}", out / "runs" / s.run_id, run_record(s)) for s, mode in todo],
+            rows,
+            held,
+            str(exc) or "interrupted by the user",
+        )
         write_progress(study, out, rows)
         raise
     finally:

@@ -9,6 +9,7 @@ Brent, Algorithms for Minimization without Derivatives, 1973, ch. 4) then closes
 An observable that is +inf (e.g. no bond broke before the end: no initiation time) counts as "too strong"; the
 residual is capped at +-G_CAP so that Brent's interpolation stays finite.
 """
+
 from __future__ import annotations
 
 import math
@@ -51,8 +52,15 @@ def _residual(obs: float, target: float) -> float:
     return max(-G_CAP, min(G_CAP, math.log(obs / target)))
 
 
-def fit_strength(evaluate: Callable[[float], float], initial: float, target: float, *, factor: float = 1.5,
-                 tolerance: float = 0.02, max_runs: int = 12) -> StrengthFit:
+def fit_strength(
+    evaluate: Callable[[float], float],
+    initial: float,
+    target: float,
+    *,
+    factor: float = 1.5,
+    tolerance: float = 0.02,
+    max_runs: int = 12,
+) -> StrengthFit:
     """The strength s with |evaluate(s) / target - 1| <= tolerance (module doc), in at most ``max_runs``
     calls of ``evaluate`` (one simulation each); ``evaluate`` may return +inf for "too strong"."""
     if not (initial > 0 and target > 0 and factor > 1 and max_runs >= 1):

@@ -15,6 +15,7 @@ multiprocessing's spawn runs does not put the current folder first on ``sys.path
 :func:`lost_runs` tells, after the pool broke, which run's worker died on its own (the pool terminates the
 others with SIGTERM); :func:`mark_run` gives a run folder whose worker is gone its final status.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -165,8 +166,9 @@ def mark_run(run_dir: Path, status: str, error: str, record: dict[str, Any]) -> 
         tmp.unlink(missing_ok=True)
 
 
-def mark_interrupted(pending: list[tuple[str, Path, dict[str, Any]]], rows: dict[str, dict[str, Any]],
-                     held: set[str], error: str) -> None:
+def mark_interrupted(
+    pending: list[tuple[str, Path, dict[str, Any]]], rows: dict[str, dict[str, Any]], held: set[str], error: str
+) -> None:
     """After a stop: the runs still pending whose worker held them (``held`` keys), or whose manifest says
     ``running``, become ``interrupted`` in ``rows`` and in their folders. ``pending``: (key, run folder, record)."""
     for key, run_dir, record in pending:

@@ -1,5 +1,6 @@
 """What ``--resume`` checks before it keeps a finished run: its result.npz loads, holds the arrays a result
 always holds, and describes the manifest's nodes. A truncated or damaged file means the run is run again."""
+
 from __future__ import annotations
 
 from pathlib import Path
