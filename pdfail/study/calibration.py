@@ -25,7 +25,8 @@ from ..config.study_file import TARGET_UNITS, CaseEntry
 from ..errors import ConfigError, PdfailError
 from ..io.files import read_json, write_text
 from ..io.provenance import config_hash
-from .expand import RunSpec, Study, _dry_bind, _resolve_case
+from .case_entries import dry_bind, resolve_case
+from .expand import RunSpec, Study
 
 #: Columns of calibration.csv, in order.
 CALIBRATION_COLUMNS = (
@@ -136,7 +137,7 @@ def _job(study: Study, ce, label: str, cls, base, h: float, m: float, obs, file:
         raise ConfigError(f"{exc} (at horizon {h:g} m, m {m:g})", file=file, field="calibrate.case") from None
     initial: float | None = cal.initial.get(label)
     if cls.strength is not None and initial is None:
-        crit = _dry_bind(cls, ce.params, rcfg, file, "calibrate.case", "calibration case")
+        crit = dry_bind(cls, ce.params, rcfg, file, "calibrate.case", "calibration case")
         initial = crit.resolved_strength
         if initial is None or not initial > 0:
             raise ConfigError(
@@ -189,7 +190,7 @@ def plan_calibration(study: Study, crits: list, registry: Any, dirs: list[Path])
                 field=f"calibrate.initial.{label}",
             )
     entry = CaseEntry(case=cal.case) if isinstance(cal.case, str) else cal.case
-    base = _resolve_case(entry, "calibrate.case", dirs, study.path.parent, file)
+    base = resolve_case(entry, "calibrate.case", dirs, study.path.parent, file)
     obs = _observable_set(cal, base[0], file)
     points = sorted({(round(r.horizon, 12), round(r.m, 9)): (r.horizon, r.m) for r in study.runs}.values())
     return [_job(study, ce, label, registry[ce.name], base, h, m, obs, file) for ce, label in crits for h, m in points]

@@ -247,6 +247,40 @@ def _plan(
     return rows, todo
 
 
+def _collect(
+    study: Study,
+    out: Path,
+    ex,
+    todo: list[tuple[RunSpec, str]],
+    rows: dict[str, dict[str, Any]],
+    say: Callable[[str], None],
+) -> None:
+    """Submit the runs still to do and take their rows as they finish (a lost worker fails its run only),
+    with the progress table and a line per run."""
+    from ..report.tables import write_progress
+
+    futs = {
+        ex.submit(execute_run, spec, str(out / "runs" / spec.run_id), mode, key=f"{spec.run_id}-{mode}"): spec
+        for spec, mode in todo
+    }
+    t0 = time.monotonic()
+    for done, fut in enumerate(ex.as_completed(list(futs)), start=1):
+        spec = futs[fut]
+        try:
+            row = fut.result()
+        except Exception as exc:  # noqa: BLE001 - a lost worker fails one run, not the study
+            row = {**spec.base_row(), "status": "failed", "error": _one_line(exc)}
+            mark_run(out / "runs" / spec.run_id, "failed", row["error"], run_record(spec))
+        rows[spec.run_id] = row
+        el = time.monotonic() - t0
+        write_progress(study, out, rows)
+        say(
+            f"[{done}/{len(todo)}] {spec.run_id}: {row['status']}"
+            f"{' - ' + row['error'] if row['error'] else ''}{_run_speed(row)} | elapsed {_fmt_s(el)}, "
+            f"ETA {_fmt_s(el / done * (len(todo) - done))}"
+        )
+
+
 def _run_in(
     study: Study, out: Path, ex, resume: bool, progress: Callable[[str], None] | None
 ) -> dict[str, dict[str, Any]]:
@@ -269,26 +303,7 @@ def _run_in(
             )
         write_progress(study, out, rows)
         if ex is not None:
-            futs = {
-                ex.submit(execute_run, spec, str(out / "runs" / spec.run_id), mode, key=f"{spec.run_id}-{mode}"): spec
-                for spec, mode in todo
-            }
-            t0 = time.monotonic()
-            for done, fut in enumerate(ex.as_completed(list(futs)), start=1):
-                spec = futs[fut]
-                try:
-                    row = fut.result()
-                except Exception as exc:  # noqa: BLE001 - a lost worker fails one run, not the study
-                    row = {**spec.base_row(), "status": "failed", "error": _one_line(exc)}
-                    mark_run(out / "runs" / spec.run_id, "failed", row["error"], run_record(spec))
-                rows[spec.run_id] = row
-                el = time.monotonic() - t0
-                write_progress(study, out, rows)
-                say(
-                    f"[{done}/{len(todo)}] {spec.run_id}: {row['status']}"
-                    f"{' - ' + row['error'] if row['error'] else ''}{_run_speed(row)} | elapsed {_fmt_s(el)}, "
-                    f"ETA {_fmt_s(el / done * (len(todo) - done))}"
-                )
+            _collect(study, out, ex, todo, rows, say)
     except KeyboardInterrupt as exc:
         held = ex.running() if ex is not None else set()
         if ex is not None:

@@ -10,7 +10,7 @@ from pdfail.criteria.conformance import bind_on
 from pdfail.criteria.registry import load_criteria
 from pdfail.model.discretization import Stencil
 from pdfail.model.materials import Material, critical_bond_work, critical_stretch_bond_based, critical_stretch_lps
-from pdfail.study.expand import _dry_bind
+from pdfail.study.case_entries import dry_bind
 from pdfail.testing import MATERIAL, Case
 
 REG = {n: c for n, c in load_criteria().items() if c.__module__.startswith("pdfail_plugins.")}  # the built-ins
@@ -98,7 +98,7 @@ def test_study_dry_bind_passes_the_runs_stencil():
     cfg = parse_case({"name": "tiny", "material": {"E": 2.94e9, "nu": 0.3, "rho": 1190.0}, "thickness": 0.005,
                       "body": {"type": "rectangle", "min": [0, 0], "max": [0.01, 0.01]},
                       "discretization": {"horizon": 0.003, "m": 3}, "time": {"steps": 2}})
-    _dry_bind(NeedsStencil, {}, cfg, "study.yaml", "criteria.0", "tiny")
+    dry_bind(NeedsStencil, {}, cfg, "study.yaml", "criteria.0", "tiny")
     st = seen["stencil"]
     assert isinstance(st, Stencil) and seen["n_nodes"] == 1 and seen["n_bonds"] == st.size
     run_stencil = build_case(cfg).disc.stencil  # the stencil of the run itself
