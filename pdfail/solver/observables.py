@@ -80,31 +80,36 @@ SERIAL_NODES = 4096
 
 
 @nb.njit(cache=True)
-def _begin(cn, cc, ln, lc, u, v, f, bx, by, cu, cf, cv, lu, lb):
-    """Keep u, f, v of the prescribed (node, component) pairs and u, b of the loaded ones at the start of a step."""
+def _begin(index, motion, cs, ls):
+    """Keep u, f, v of the prescribed (node, component) pairs in ``cs`` (3, k) and u, b of the loaded ones in
+    ``ls`` (2, k) at the start of a step; index = (cn, cc, ln, lc), motion = (u, v, f, bx, by)."""
+    cn, cc, ln, lc = index
+    u, v, f, bx, by = motion
     for k in range(len(cn)):
         i, c = cn[k], cc[k]
-        cu[k] = u[c, i]
-        cf[k] = f[c, i]
-        cv[k] = v[c, i]
+        cs[0, k] = u[c, i]
+        cs[1, k] = f[c, i]
+        cs[2, k] = v[c, i]
     for k in range(len(ln)):
         i, c = ln[k], lc[k]
-        lu[k] = u[c, i]
-        lb[k] = bx[i] if c == 0 else by[i]
+        ls[0, k] = u[c, i]
+        ls[1, k] = bx[i] if c == 0 else by[i]
 
 
 @nb.njit(cache=True)
-def _end(cn, cc, ln, lc, u, v, f, bx, by, cu, cf, cv, lu, lb, V, rho):
+def _end(index, motion, cs, ls, V, rho):
     """(reaction work, load work) of one step from the values kept by :func:`_begin` (see the module doc)."""
+    cn, cc, ln, lc = index
+    u, v, f, bx, by = motion
     wr = 0.0
     for k in range(len(cn)):
         i, c = cn[k], cc[k]
-        wr += -0.5 * V * (cf[k] + f[c, i]) * (u[c, i] - cu[k]) + 0.5 * rho * V * (v[c, i] ** 2 - cv[k] ** 2)
+        wr += -0.5 * V * (cs[1, k] + f[c, i]) * (u[c, i] - cs[0, k]) + 0.5 * rho * V * (v[c, i] ** 2 - cs[2, k] ** 2)
     wl = 0.0
     for k in range(len(ln)):
         i, c = ln[k], lc[k]
         b1 = bx[i] if c == 0 else by[i]
-        wl += 0.5 * V * (lb[k] + b1) * (u[c, i] - lu[k])
+        wl += 0.5 * V * (ls[1, k] + b1) * (u[c, i] - ls[0, k])
     return wr, wl
 
 
@@ -162,6 +167,7 @@ class EnergyLedger:
         self.prescribed = prescribed
         self._cc, self._cn = (a.astype(np.int64) for a in np.nonzero(prescribed))
         self._lc, self._ln = (a.astype(np.int64) for a in np.nonzero(loaded))
+        self._index = (self._cn, self._cc, self._ln, self._lc)
         self._c_state = np.zeros((3, len(self._cn)))
         self._l_state = np.zeros((2, len(self._ln)))
         self._free = (~prescribed).astype(np.uint8)
@@ -197,46 +203,17 @@ class EnergyLedger:
         for k in self.TOTALS:
             setattr(self, k, float(totals[k]))
 
+    @staticmethod
+    def _motion(sim: Simulation) -> tuple[np.ndarray, ...]:
+        return sim.u, sim.v, sim.f, sim.loading.bx, sim.loading.by
+
     # ---------------------------------------------------------------- hooks called by the Simulation
     def begin(self, sim: Simulation) -> None:
-        cs, ls = self._c_state, self._l_state
-        _begin(
-            self._cn,
-            self._cc,
-            self._ln,
-            self._lc,
-            sim.u,
-            sim.v,
-            sim.f,
-            sim.loading.bx,
-            sim.loading.by,
-            cs[0],
-            cs[1],
-            cs[2],
-            ls[0],
-            ls[1],
-        )
+        _begin(self._index, self._motion(sim), self._c_state, self._l_state)
 
     def end(self, sim: Simulation) -> None:
-        cs, ls = self._c_state, self._l_state
-        wr, wl = _end(
-            self._cn,
-            self._cc,
-            self._ln,
-            self._lc,
-            sim.u,
-            sim.v,
-            sim.f,
-            sim.loading.bx,
-            sim.loading.by,
-            cs[0],
-            cs[1],
-            cs[2],
-            ls[0],
-            ls[1],
-            self.volume,
-            sim.model.material.rho,
-        )
+        V, rho = self.volume, sim.model.material.rho
+        wr, wl = _end(self._index, self._motion(sim), self._c_state, self._l_state, V, rho)
         self.reaction_work += wr
         self.load_work += wl
         if sim.damping > 0.0:

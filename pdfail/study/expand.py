@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..analysis.load_displacement import load_observable
+from ..analysis.load_displacement import LOAD_COLUMNS, load_observable
+from ..analysis.metrics import KEYS as PATH_METRIC_KEYS
 from ..analysis.run_analysis import ANALYSIS_VERSION
 from ..case.limits import check_memory, check_time_scale
 from ..config.case_file import CaseCfg, CriterionCfg, parse_case
@@ -25,8 +26,8 @@ from ..io.catalogue import resolve
 from ..io.provenance import config_hash
 from .case_entries import case_reference, default_case_dirs, dry_bind, resolve_case, with_load_observable
 
-#: Columns of summary.csv, in order.
-SUMMARY_COLUMNS = (
+#: What identifies a run and how it went: the first columns of summary.csv.
+RUN_COLUMNS = (
     "study",
     "run_id",
     "case",
@@ -44,20 +45,9 @@ SUMMARY_COLUMNS = (
     "status",
     "error",
     "reference_kind",
-    "mean_deviation_mm",
-    "hausdorff_mm",
-    "kink_angle_deg",
-    "reference_kink_angle_deg",
-    "kink_angle_error_deg",
-    "path_length_ratio",
-    "initiation_time_s",
-    "max_tip_speed_over_cR",
-    "crack_length_mm",
-    "peak_force_N",
-    "displacement_at_peak_mm",
-    "peak_force_error_pct",
-    "config_hash",
 )
+#: Columns of summary.csv, in order: the run, its path metrics (pdfail.analysis.metrics), its load metrics.
+SUMMARY_COLUMNS = (*RUN_COLUMNS, *PATH_METRIC_KEYS, *LOAD_COLUMNS, "config_hash")
 METRIC_KEYS = SUMMARY_COLUMNS[SUMMARY_COLUMNS.index("mean_deviation_mm") : SUMMARY_COLUMNS.index("config_hash")]
 
 
