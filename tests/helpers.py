@@ -29,3 +29,15 @@ def interior(model, margin):
     x, y = model.disc.x[:, 0], model.disc.x[:, 1]
     (x0, y0), (x1, y1) = model.disc.x.min(0), model.disc.x.max(0)
     return (x > x0 + margin) & (x < x1 - margin) & (y > y0 + margin) & (y < y1 - margin)
+
+
+class Interrupt:
+    """on_record callback: KeyboardInterrupt at the n-th record (after a checkpoint was written)."""
+
+    def __init__(self, n):
+        self.n, self.calls = n, 0
+
+    def __call__(self, sim):
+        self.calls += 1
+        if self.calls == self.n:
+            raise KeyboardInterrupt

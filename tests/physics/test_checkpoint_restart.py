@@ -11,6 +11,7 @@ from pdfail.case.restart import CHECKPOINT
 from pdfail.case.run import run_case
 from pdfail.config.case_file import parse_case
 from pdfail.errors import ConfigError
+from tests.helpers import Interrupt
 
 CASE = {
     "name": "edge_crack",
@@ -47,18 +48,6 @@ def case(solver: dict, criterion: str) -> dict:
     data = {**copy.deepcopy(CASE), **copy.deepcopy(solver)}
     data["criterion"] = {"name": criterion, "params": CRITERIA[criterion]}
     return data
-
-
-class Interrupt:
-    """on_record callback: KeyboardInterrupt at the n-th record (after a checkpoint was written)."""
-
-    def __init__(self, n):
-        self.n, self.calls = n, 0
-
-    def __call__(self, sim):
-        self.calls += 1
-        if self.calls == self.n:
-            raise KeyboardInterrupt
 
 
 def arrays(out):

@@ -12,18 +12,9 @@ from pdfail.config.case_file import parse_case
 from pdfail.io.files import read_json
 from pdfail.study.expand import load_study
 from pdfail.study.runner import run_study
+from tests.helpers import Interrupt
 
 from .conftest import CASE, study_dict, write_study
-
-
-class Interrupt:
-    def __init__(self, n):
-        self.n, self.calls = n, 0
-
-    def __call__(self, sim):
-        self.calls += 1
-        if self.calls == self.n:
-            raise KeyboardInterrupt
 
 
 def test_resume_restarts_an_interrupted_run_from_its_checkpoint(tmp_path):
