@@ -156,14 +156,13 @@ class _CaseRun:
         if self.log is None:
             path = None if self.out is None else self.out / "history.csv"
             self.history = HistoryWriter(path, sim, self.built.history_sets, append=restart)
-        if rec is not None:
+        if rec is not None:  # a restart continues the checkpoint's record and energy totals
             if rec.ledger is not None and sim.ledger is not None:
                 sim.ledger.restore(rec.ledger)
-        elif self.history is not None:
+            return
+        if self.history is not None:
             self.history.record(sim)
-            self.shots.take(sim)
-        else:
-            self.shots.take(sim)
+        self.shots.take(sim)
 
     def write(self, status: str, error: str = "") -> None:
         sim = self.sim
