@@ -1,4 +1,4 @@
-"""Crack-path metrics against a reference path, and the crack-tip history from damage snapshots.
+"""Crack-path metrics against a reference path; growth metrics from the tip history (:mod:`.tip_history`).
 
 Definitions (docs/metrics.md; lengths in mm, angles in degrees counter-clockwise from +x in the case frame).
 The simulated path is the group of branches of the tip nearest the reference's first point; its *main branch*
@@ -32,8 +32,10 @@ import pandas as pd
 import shapely
 from shapely.geometry import LineString, MultiLineString
 
-from .paths import branches, extract_path
+from .branching import branching_metrics
+from .paths import branches
 from .reference import ReferencePath
+from .tip_speed import damage_spread, speed_metrics, tip_speed_flag
 
 NAN = float("nan")
 #: Arc length (mm from the tip) where the kink-angle fit ends.
@@ -53,7 +55,14 @@ KEYS = (
     "path_length_ratio",
     "initiation_time_s",
     "max_tip_speed_over_cR",
+    "tip_speed_flag",
     "crack_length_mm",
+    "n_branch_points",
+    "branch_angle_deg",
+    "max_front_speed_over_cR",
+    "tip_jump_share",
+    "n_damage_clusters",
+    "damaged_area_ratio",
 )
 
 
@@ -240,54 +249,6 @@ def wrap180(a: float) -> float:
     return NAN if not math.isfinite(a) else -((-a + 180.0) % 360.0 - 180.0)
 
 
-def tip_history(x, snap_time, snap_damage, dx, tips, threshold=0.35, window: int = 5, **extract_kw) -> pd.DataFrame:
-    """Crack-tip advance (mm along the path) per tip and snapshot; the first snapshot is the pre-crack state.
-
-    Columns: time_s, tip, advance_mm, speed_m_s: the least-squares slope of the advance over a centred
-    window of ``window`` snapshots (the advance is made monotone first); skeleton jitter of about one dx
-    then costs about dx / ((window - 1) snapshot interval) in speed.
-    """
-    snap_time = np.asarray(snap_time, float)
-    tips = [tuple(t) for t in tips]
-    init = np.asarray(snap_damage[0], float)
-    adv = np.zeros((len(snap_time), len(tips)))
-    for k in range(len(snap_time)):
-        df = extract_path(x, snap_damage[k], dx, tips, threshold, initial_damage=init, **extract_kw)
-        groups = group_by_tip(df, np.asarray(tips) * 1e3)
-        adv[k] = [tip_reach(g) for g in groups]
-    adv = np.maximum.accumulate(adv, axis=0)
-    speed = np.zeros_like(adv)
-    h = max(1, int(window) // 2)
-    for k in range(1, len(snap_time)):
-        lo, hi = max(0, k - h), min(len(snap_time), k + h + 1)
-        t = snap_time[lo:hi]
-        if len(t) >= 2 and np.ptp(t) > 0:
-            tc = t - t.mean()
-            speed[k] = (tc @ (adv[lo:hi] - adv[lo:hi].mean(axis=0))) / (tc @ tc) * 1e-3
-    rows = [(snap_time[k], i, adv[k, i], speed[k, i]) for k in range(len(snap_time)) for i in range(len(tips))]
-    return pd.DataFrame(rows, columns=["time_s", "tip", "advance_mm", "speed_m_s"])
-
-
-def history_on_path(history: pd.DataFrame, path_df: pd.DataFrame, tips_mm) -> pd.DataFrame:
-    """The tip history restricted to what the final path shows: a tip without a branch in ``path_df`` has
-    advance 0 and no speed (NaN) in every snapshot, so it yields neither an initiation time nor a tip speed.
-
-    The history is the advance along the path extracted from each snapshot, made monotone; when the final
-    extraction finds nothing at a tip, growth picked up from earlier snapshots is not the reported crack.
-    """
-    if history is None or not len(history):
-        return history
-    groups = group_by_tip(path_df, tips_mm)
-    lost = [i for i, g in enumerate(groups) if not g]
-    if not lost:
-        return history
-    out = history.copy()
-    sel = out["tip"].isin(lost)
-    out.loc[sel, "advance_mm"] = 0.0
-    out.loc[sel, "speed_m_s"] = NAN
-    return out
-
-
 def _reference_metrics(
     out: dict[str, Any], grp: list[np.ndarray], reference: ReferencePath, step: float, kink_length_mm: float
 ) -> None:
@@ -339,11 +300,13 @@ def path_metrics(
     history: pd.DataFrame | None = None,
     damage: np.ndarray | None = None,
     initial_damage: np.ndarray | None = None,
+    horizon_mm: float | None = None,
 ) -> dict:
     """Path metrics (see module doc); NaN where not computable (no reference, no growth, no snapshots).
 
     ``x`` (m) with ``damage`` gives the sub-grid kink angle of the damaged nodes; ``initial_damage`` marks the
-    pre-crack's own damage, left out of it."""
+    pre-crack's own damage, left out of it; with ``horizon_mm`` too, the damage spread that decides the
+    tip-speed flag (:mod:`pdfail.analysis.tip_speed`)."""
     out: dict[str, Any] = dict.fromkeys(KEYS, NAN)
     out.update(mean_deviation_all_branches_mm=NAN, hausdorff_all_branches_mm=NAN)
     tips_mm = np.asarray(tips_mm, float).reshape(-1, 2)
@@ -365,13 +328,14 @@ def path_metrics(
     if reference is not None:
         _reference_metrics(out, grp, reference, dx_mm / 4.0, kink_length_mm)
     if history is None and snap_damage is not None and snap_time is not None and x is not None and len(tips_mm):
+        from .tip_history import tip_history
+
         history = tip_history(x, snap_time, snap_damage, dx_mm * 1e-3, tips_mm * 1e-3, threshold)
     if history is not None and len(history):
-        grown = history[history["advance_mm"] >= 2.0 * dx_mm]
-        if len(grown):
-            out["initiation_time_s"] = float(grown["time_s"].min())
-        vmax = float(history["speed_m_s"].max())  # NaN when no tip has a speed
-        out["max_tip_speed_m_s"] = vmax
-        if rayleigh_speed and math.isfinite(vmax):
-            out["max_tip_speed_over_cR"] = vmax / float(rayleigh_speed)
+        out.update(speed_metrics(history, rayleigh_speed, dx_mm))
+    out.update(branching_metrics(groups, grp, dx_mm))
+    if x is not None and damage is not None and horizon_mm:
+        x_mm = np.asarray(x, float) * 1e3
+        out.update(damage_spread(x_mm, damage, initial_damage, threshold, dx_mm, out["crack_length_mm"], horizon_mm))
+    out["tip_speed_flag"] = tip_speed_flag({**out, "n_tips": len(tips_mm)})
     return out

@@ -16,13 +16,15 @@ from ..errors import ConfigError
 from ..io.files import read_json, write_json, write_text
 from ..io.results import node_grid, read_result
 from ..model.materials import rayleigh_wave_speed
-from .metrics import history_on_path, path_metrics, tip_history
+from .metrics import path_metrics
 from .paths import check_threshold, crack_tips, extract_path, write_path_csv
 from .reference import ReferencePath
+from .tip_history import history_on_path, tip_history
 
 #: Bump when path extraction or metrics change, so that ``pdfail study --resume`` redoes the analysis.
+#: 6: branch points and angle, the tip front, the tip-speed flag and its damage-spread inputs;
 #: 5: kink angle from the damaged nodes (sub-grid) over 10 mm; 4: kink fit over fixed arc lengths in mm.
-ANALYSIS_VERSION = 5
+ANALYSIS_VERSION = 6
 
 
 def analyse(
@@ -63,6 +65,7 @@ def analyse(
         x=x,
         damage=damage,
         initial_damage=init,
+        horizon_mm=cfg.discretization.horizon * 1e3,
     )
     metrics.update(
         rayleigh_speed_m_s=cR,

@@ -9,8 +9,12 @@ from typing import Any
 
 import pandas as pd
 
+from ..analysis.tip_speed import flagged_speed
 from ..study.expand import Study, reference_label
 from .tables import COMPARE_METRICS, lattice_band_frame
+
+#: The comparison table's columns: the tip-speed flag is printed with the speed, not beside it.
+REPORT_METRICS = [m for m in COMPARE_METRICS if m != "tip_speed_flag"]
 
 
 def _fmt(v: Any) -> str:
@@ -65,6 +69,16 @@ def _calibration_lines(study: Study) -> list[str]:
         "",
         _md_table(head, table),
         "",
+    ]
+
+
+def _metric_cells(rec: dict[str, Any], label: str) -> list[Any]:
+    """One criterion's cells of the comparison table: a tip speed above c_R carries its cause, never plain."""
+    return [
+        flagged_speed(rec[f"{label}:{m}"], rec.get(f"{label}:tip_speed_flag"))
+        if m == "max_tip_speed_over_cR"
+        else rec[f"{label}:{m}"]
+        for m in REPORT_METRICS
     ]
 
 
@@ -148,11 +162,11 @@ def render_report(
         table = [
             [
                 f"**{lab}** (best)" if lab == rec["best_criterion"] else lab,
-                *[rec[f"{lab}:{m}"] for m in COMPARE_METRICS],
+                *_metric_cells(rec, lab),
             ]
             for lab in study.labels
         ]
-        lines += [_md_table(["criterion", *COMPARE_METRICS], table), ""]
+        lines += [_md_table(["criterion", *REPORT_METRICS], table), ""]
         for p in figs.get(case, []):
             rel = p.relative_to(out).as_posix()
             lines += [f"![{p.stem}]({rel})", ""]

@@ -13,6 +13,7 @@ from typing import Any
 
 import pandas as pd
 
+from ..analysis.tip_speed import TIP_SPEED_LIMIT
 from ..io.files import write_text
 from ..study.expand import Study
 from .figures import plot_convergence, plot_damage, plot_damage_evolution, plot_load_displacement, plot_overlay
@@ -62,9 +63,11 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
                 continue
             if p is not None and k < in_report:
                 figs[case].append(p)
-    fast = df[pd.to_numeric(df["max_tip_speed_over_cR"], errors="coerce") > 1.0]
+    fast = df[pd.to_numeric(df["max_tip_speed_over_cR"], errors="coerce") > TIP_SPEED_LIMIT]
     warnings += [
-        f"{r.run_id}: crack tip faster than the Rayleigh speed ({r.max_tip_speed_over_cR:.2f} cR)"
+        f"{r.run_id}: crack tip faster than the Rayleigh speed ({r.max_tip_speed_over_cR:.2f} cR; cause: "
+        f"{r.tip_speed_flag if isinstance(r.tip_speed_flag, str) and r.tip_speed_flag else 'unexplained'}, "
+        "docs/metrics.md)"
         for r in fast.itertuples()
     ]
     write_text(out / "report.md", render_report(study, df, comp, figs, warnings, out))

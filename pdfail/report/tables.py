@@ -19,7 +19,10 @@ COMPARE_METRICS = (
     "kink_angle_deg",
     "kink_angle_error_deg",
     "max_tip_speed_over_cR",
+    "tip_speed_flag",
     "crack_length_mm",
+    "n_branch_points",
+    "branch_angle_deg",
     "peak_force_N",
     "peak_force_error_pct",
 )

@@ -128,8 +128,8 @@ def _analyse_into(row: dict[str, Any], spec: RunSpec, rdir: Path, cfg) -> None:
             load_metrics(rdir / "history.csv", spec.load, getattr(spec.reference, "force_displacement", None))
         )
         for k in METRIC_KEYS:
-            if k in metrics and metrics[k] is not None:
-                row[k] = float(metrics[k])
+            if k in metrics and metrics[k] is not None:  # numbers, and the tip-speed flag (a word)
+                row[k] = metrics[k] if isinstance(metrics[k], str) else float(metrics[k])
     except Exception as exc:  # noqa: BLE001 - a failing analysis fails this run only
         if row["status"] == "ok":
             row["status"] = "failed"

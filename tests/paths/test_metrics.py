@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pdfail.analysis.metrics import deviation, initial_direction, path_metrics, tip_history, wrap180
+from pdfail.analysis.metrics import deviation, initial_direction, path_metrics, wrap180
+from pdfail.analysis.tip_history import tip_history
 from pdfail.analysis.reference import ReferencePath, theory_reference
 
 from .synth import DX, band, grid
