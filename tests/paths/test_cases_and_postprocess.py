@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "studies" / "cases"
 EXPECTED_TIPS = {"dlsp_a00": 2, "dlsp_a30": 2, "dlsp_a45": 2, "dlsp_a62p5": 2, "pmma_beam_e0": 1,
                  "pmma_beam_e01": 1, "concrete_beam_offset": 1, "kalthoff_winkler": 2, "glass_branching": 1,
-                 "scb_pmma_b30": 1}
+                 "glass_branching_12mpa": 1, "scb_pmma_b30": 1}
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED_TIPS))

@@ -14,8 +14,10 @@ ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
 
 
-def run(name, tmp_path, criterion=None, ref=None):
+def run(name, tmp_path, criterion=None, ref=None, horizon=None, m=None):
     cfg = load_case(ROOT / "studies" / "cases" / f"{name}.yaml")
+    if horizon:
+        cfg = cfg.model_copy(update={"discretization": cfg.discretization.model_copy(update={"horizon": horizon, "m": m})})
     if criterion:
         cfg = cfg.model_copy(update={"criterion": cfg.criterion.model_copy(update={"name": criterion})})
     out = run_case(cfg, tmp_path / name, progress=False)
@@ -39,6 +41,24 @@ def test_glass_branches(tmp_path):
     path, m = run("glass_branching", tmp_path)
     assert m["n_branches"] >= 2
     assert m["max_tip_speed_over_cR"] <= 1.0
+
+
+@pytest.mark.parametrize("criterion", ["critical_stretch", "mnsc"])
+def test_kalthoff_winkler_fine_grid_70_pm_5(tmp_path, criterion):
+    """studies/fracture_fine.yaml's grid (delta = 2 mm, m = 4): both criteria kink within the experiment's
+    70 +- 5 deg, and the tip never outruns c_R (a faster one would carry a flag, docs/metrics.md)."""
+    _, m = run("kalthoff_winkler", tmp_path, criterion, ref="kalthoff_winkler_70", horizon=0.002, m=4)
+    assert abs(m["kink_angle_error_deg"]) <= 5.0
+    assert m["max_tip_speed_over_cR"] <= 1.0 and m["tip_speed_flag"] == ""
+
+
+def test_glass_12mpa_branches_repeatedly_below_cR(tmp_path):
+    """12 MPa ramped (the case's choice) at Ha & Bobaru's grid: the crack from the notch branches more than once
+    and the straight-line front of the cracks stays below c_R; a tracked speed above c_R carries its cause."""
+    _, m = run("glass_branching_12mpa", tmp_path)
+    assert m["n_branch_points"] >= 2
+    assert m["max_front_speed_over_cR"] <= 1.0
+    assert (m["max_tip_speed_over_cR"] <= 1.0) == (m["tip_speed_flag"] == "")
 
 
 @pytest.mark.parametrize("name, ref", [
