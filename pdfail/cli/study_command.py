@@ -44,7 +44,7 @@ def _cmd_study(args) -> int:
             fits = sum(j.strength is not None for j in study.calibration)
             print(
                 f"first {fits} calibration fits (criterion x resolution, at most "
-                f"{study.calibration[0].max_runs} runs each)",
+                f"{max(j.max_runs for j in study.calibration)} runs each)",
                 file=sys.stderr,
             )
         return 0

@@ -212,6 +212,14 @@ class CalibrateCfg(Strict):
     """Fit every criterion's declared strength, at each (delta, m) of the study, on one mode-I case."""
 
     case: CaseItem = Field(description="the calibration case: a name or a case entry (case/file/inline)")
+    cases: list[str] | None = Field(
+        None,
+        min_length=1,
+        description=(
+            "the study's cases (labels) whose runs use this calibration (default: every case; required when "
+            "calibrate is a list, one entry per material)"
+        ),
+    )
     observable: Literal["peak_force", "initiation_time"] = Field(
         description=(
             "peak_force: max |F| of a node set along a component (history.csv); initiation_time: time of the "
@@ -263,6 +271,17 @@ class StudyCfg(Strict):
     base_resolution: Flag = Field(True, description="also run each case at its own (delta, m)")
     sweeps: list[SweepCfg] = Field(default_factory=list, description="resolution sweeps applied to every case")
     outputs: OutputsCfg = Field(OutputsCfg(), description="figures, threshold and ranking")
-    calibrate: CalibrateCfg | None = Field(
-        None, description="fit each criterion's strength on a mode-I case before the runs (default: no calibration)"
+    calibrate: CalibrateCfg | list[CalibrateCfg] | None = Field(
+        None,
+        description=(
+            "fit each criterion's strength on a mode-I case before the runs: one entry, or a list of entries "
+            "each naming its cases (one mode-I case per material); default: no calibration"
+        ),
     )
+
+    @property
+    def calibrations(self) -> list[CalibrateCfg]:
+        """The calibration entries as a list (empty without ``calibrate:``)."""
+        if self.calibrate is None:
+            return []
+        return self.calibrate if isinstance(self.calibrate, list) else [self.calibrate]

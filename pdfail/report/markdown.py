@@ -26,46 +26,43 @@ def _md_table(header: list[str], rows: list[list[Any]]) -> str:
 
 
 def _calibration_lines(study: Study) -> list[str]:
-    """The fitted strengths (calibration.csv) used by every run of the study, or nothing."""
+    """The fitted strengths (calibration.csv) used by every run of the study, or nothing: one table per
+    ``calibrate:`` entry (mode-I case)."""
     rows = study.calibration_rows
-    cal = study.cfg.calibrate
-    if not rows or cal is None:
+    if not rows or not study.cfg.calibrations:
         return []
-    head = [
-        "criterion",
-        "delta mm",
-        "m",
-        "strength",
-        "value",
-        f"achieved {cal.target.unit}",
-        "runs",
-        "converged",
-        "note",
-    ]
-    table = [
-        [
-            r["criterion"],
-            r["horizon_mm"],
-            r["m"],
-            r["strength"] or "-",
-            r["value"],
-            r["achieved"],
-            r["runs"],
-            "yes" if r["converged"] else "no",
-            r["note"],
+    head = ["criterion", "delta mm", "m", "strength", "value", "achieved", "runs", "converged", "note"]
+    lines = ["## Calibration", ""]
+    names = {j.entry: j.case_name for j in study.calibration}
+    for i, cal in enumerate(study.cfg.calibrations):
+        name = names.get(i, "")
+        own = [r for r in rows if r.get("calibration_case", "") == name]
+        if not own:
+            continue
+        cases = ", ".join(cal.cases) if cal.cases else "every case"
+        table = [
+            [
+                r["criterion"],
+                r["horizon_mm"],
+                r["m"],
+                r["strength"] or "-",
+                r["value"],
+                f"{_fmt(r['achieved'])} {cal.target.unit}",
+                r["runs"],
+                "yes" if r["converged"] else "no",
+                r["note"],
+            ]
+            for r in own
         ]
-        for r in rows
-    ]
-    return [
-        "## Calibration",
-        "",
-        f"Every run uses its criterion's strength fitted on the mode-I case so that its "
-        f"{cal.observable.replace('_', ' ')} is {cal.target.value:g} {cal.target.unit} (within "
-        f"{cal.tolerance:.0%}; source: {cal.target.source}). Table: [calibration.csv](calibration.csv).",
-        "",
-        _md_table(head, table),
-        "",
-    ]
+        lines += [
+            f"Runs of {cases} use their criterion's strength fitted on the mode-I case {name} so that its "
+            f"{cal.observable.replace('_', ' ')} is {cal.target.value:g} {cal.target.unit} (within "
+            f"{cal.tolerance:.0%}; source: {cal.target.source}).",
+            "",
+            _md_table(head, table),
+            "",
+        ]
+    return [*lines, "Table: [calibration.csv](calibration.csv).", ""]
 
 
 def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:

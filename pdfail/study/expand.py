@@ -331,7 +331,7 @@ def load_study(path: str | Path) -> Study:
         raise ConfigError("the study expands to zero runs (no case, no criterion, or no resolution)", file=file)
     study = Study(cfg, path, cases, [label for _, label in crits], runs)
     if cfg.calibrate is not None:
-        from .calibration import plan_calibration
+        from .calibration_plan import plan_calibration
 
         study.calibration = plan_calibration(study, crits, registry, dirs)
     return study

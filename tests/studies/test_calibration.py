@@ -205,22 +205,126 @@ def test_initiation_time_calibration_matches_the_first_broken_bond(tmp_path):
     assert len(set(firsts)) > 1  # the strength moved the initiation time
 
 
-def test_the_pmma_target_follows_from_the_calibration_case_by_the_lefm_formula():
-    """P = 2 b t K_Ic / (F(a/b) sqrt(pi a)), F = (1 - 0.025 l^2 + 0.06 l^4) sqrt(sec(pi l / 2)) (Tada, Paris &
-    Irwin), K_Ic = sqrt(E G0): computed from the shipped case file, against the example study's target."""
-    from pdfail.config.case_file import load_case
-    from pdfail.study.expand import load_study
+STUDIES = __import__("pathlib").Path(__file__).resolve().parents[2] / "studies"
 
-    root = __import__("pathlib").Path(__file__).resolve().parents[2] / "studies"
-    cfg = load_case(root / "cases" / "cct_pmma_mode1.yaml")
+
+def _cct_peak(cfg) -> tuple[float, float, float]:
+    """P = 2 b t K_Ic / (F(a/b) sqrt(pi a)), F = (1 - 0.025 l^2 + 0.06 l^4) sqrt(sec(pi l / 2)) (Tada, Paris &
+    Irwin), K_Ic = sqrt(E G0), from a centre-cracked plate's case: (P in N, F(a/b), a/b)."""
     (crack,) = cfg.precracks
     a = abs(crack.end[0] - crack.start[0]) / 2
     b = (cfg.body.max[0] - cfg.body.min[0]) / 2
     lam = a / b
     f_ab = (1 - 0.025 * lam**2 + 0.06 * lam**4) * math.sqrt(1 / math.cos(math.pi * lam / 2))
-    P = 2 * b * cfg.thickness * math.sqrt(cfg.material.E * cfg.material.G0) / (f_ab * math.sqrt(math.pi * a))
-    st = load_study(root / "calibrated_scb.yaml")
-    assert st.cfg.calibrate is not None and st.cfg.calibrate.target_si == pytest.approx(P, rel=1e-3)
+    return 2 * b * cfg.thickness * math.sqrt(cfg.material.E * cfg.material.G0) / (f_ab * math.sqrt(math.pi * a)), f_ab, lam
+
+
+def test_the_pmma_target_follows_from_the_calibration_case_by_the_lefm_formula():
+    """The example study's target is the LEFM peak load of its shipped calibration case."""
+    from pdfail.config.case_file import load_case
+    from pdfail.study.expand import load_study
+
+    P, f_ab, lam = _cct_peak(load_case(STUDIES / "cases" / "cct_pmma_mode1.yaml"))
+    st = load_study(STUDIES / "calibrated_scb.yaml")
+    assert st.cfg.calibrate is not None and st.cfg.calibrations[0].target_si == pytest.approx(P, rel=1e-3)
     assert f_ab == pytest.approx(1.0724, abs=1e-4) and lam == pytest.approx(1 / 3)
     assert {j.strength for j in st.calibration} == {"s0", "sigma_t"}
 
+
+@pytest.mark.parametrize("name", ["cct_pmma_mode1", "cct_pmma_nu03_mode1", "cct_concrete_mode1", "cct_steel_mode1",
+                                  "cct_glass_mode1"])
+def test_each_material_plate_says_its_lefm_peak_load(name):
+    """Every shipped mode-I plate states its LEFM peak load in its description, computed from its own material."""
+    import re
+
+    from pdfail.config.case_file import load_case
+
+    cfg = load_case(STUDIES / "cases" / f"{name}.yaml")
+    P, _, _ = _cct_peak(cfg)
+    stated = float(re.search(r"LEFM peak load ([0-9.]+) kN", cfg.description).group(1)) * 1e3
+    assert stated == pytest.approx(P, rel=2e-3)
+
+
+def test_the_five_criteria_study_calibrates_every_case_on_its_own_material():
+    """studies/criteria_calibrated.yaml: each entry's target is its plate's LEFM load, and its plate has the
+    material (E, nu, rho, G0, plane) of every case it calibrates."""
+    from pdfail.config.case_file import load_case
+    from pdfail.study.expand import load_study
+
+    st = load_study(STUDIES / "criteria_calibrated.yaml")
+    names = {j.entry: j.case_name for j in st.calibration}
+    assert len(st.cfg.calibrations) == len(names) == 4
+    for i, cal in enumerate(st.cfg.calibrations):
+        plate = load_case(STUDIES / "cases" / f"{names[i]}.yaml")
+        assert cal.target_si == pytest.approx(_cct_peak(plate)[0], rel=2e-3)
+        for case in cal.cases or []:
+            mat = st.cases[case].cfg.material
+            for key in ("E", "nu", "rho", "G0", "plane"):
+                assert getattr(mat, key) == getattr(plate.material, key), (names[i], case, key)
+    assert {j.strength for j in st.calibration} == {"s0", "w_c", "sigma_t", "tau_crit", "sigma_crit"}
+
+
+# ---------------------------------------------------------------- one calibration per material (a list)
+def _two_materials(root, calibrate=None):
+    """A study of two plates that differ only in E, each calibrated on its own material's mode-I plate."""
+    import yaml
+
+    stiff = copy.deepcopy(CASE)
+    stiff.update(name="tiny_stiff", material={**CASE["material"], "E": 2 * CASE["material"]["E"]})
+    mode1_stiff = copy.deepcopy(MODE1)
+    mode1_stiff.update(name="tiny_mode1_stiff", material=stiff["material"])
+    root.mkdir(parents=True, exist_ok=True)
+    for name, data in {"stiff.yaml": stiff, "mode1.yaml": MODE1, "mode1_stiff.yaml": mode1_stiff}.items():
+        (root / name).write_text(yaml.safe_dump(data))
+    entry = {k: v for k, v in CALIBRATE.items() if k != "case"}
+    if calibrate is None:
+        calibrate = [{**entry, "case": {"file": "mode1.yaml"}, "cases": ["tiny_plate"]},
+                     {**entry, "case": {"file": "mode1_stiff.yaml"}, "cases": ["tiny_stiff"]}]
+    data = study_dict(cases=[{"file": "case.yaml", "reference": False}, {"file": "stiff.yaml", "reference": False}],
+                      criteria=[{"name": "critical_stretch", "label": "cs"}], sweeps=[], calibrate=calibrate)
+    return write_study(root, data)
+
+
+def test_each_material_is_calibrated_on_its_own_mode1_case(tmp_path):
+    """Peak force ~ E s0 in a brittle linear solid: at the same target load the twice stiffer material's fitted
+    critical stretch is about half (quasi-statically; the tiny plate's fast pull makes it 0.55), and each run
+    carries the fit of its own material."""
+    from pdfail.study.expand import load_study
+    from pdfail.study.runner import run_study
+
+    out = tmp_path / "out"
+    rows = run_study(load_study(_two_materials(tmp_path)), out, executor="local", workers=2, progress=None)
+    cal = pd.read_csv(out / "calibration.csv").set_index("calibration_case")
+    assert set(cal.index) == {"tiny_mode1", "tiny_mode1_stiff"} and cal["converged"].all()
+    assert (out / "calibration" / "tiny_mode1_stiff" / "cs" / "d4mm_m3").is_dir()
+    ratio = cal.loc["tiny_mode1_stiff", "value"] / cal.loc["tiny_mode1", "value"]
+    assert 0.48 < ratio < 0.6
+    for run_id, row in rows.items():
+        man = read_json(out / "runs" / run_id / "manifest.json")
+        own = "tiny_mode1_stiff" if row["case"] == "tiny_stiff" else "tiny_mode1"
+        assert man["calibration"]["calibration_case"] == own
+        assert man["criterion_resolved"]["s0_resolved"] == pytest.approx(cal.loc[own, "value"])
+
+
+LIST_BAD = {
+    "entry without cases": (lambda e: [{**e[0], "cases": None}, e[1]], "calibrate.0.cases: give the cases"),
+    "case in two entries": (lambda e: [e[0], {**e[1], "cases": ["tiny_stiff", "tiny_plate"]}],
+                            "calibrate.1.cases: case 'tiny_plate' is already calibrated by calibrate.0"),
+    "unknown case": (lambda e: [e[0], {**e[1], "cases": ["tiny_stif"]}],
+                     "calibrate.1.cases: 'tiny_stif' is not a case of the study"),
+    "case left out": (lambda e: [e[0]], "calibrate: case 'tiny_stiff' has no calibration entry"),
+}
+
+
+@pytest.mark.parametrize("name", list(LIST_BAD))
+def test_bad_calibration_list_is_one_line_exit_2(tmp_path, capsys, name):
+    edit, expected = LIST_BAD[name]
+    entry = {k: v for k, v in CALIBRATE.items() if k != "case"}
+    good = [{**entry, "case": {"file": "mode1.yaml"}, "cases": ["tiny_plate"]},
+            {**entry, "case": {"file": "mode1_stiff.yaml"}, "cases": ["tiny_stiff"]}]
+    cal = [{k: v for k, v in e.items() if v is not None} for e in edit(good)]
+    path = _two_materials(tmp_path, cal)
+    assert main(["study", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("pdfail: error: ") and expected in err and "\n" not in err
+    assert not (tmp_path / "out").exists()

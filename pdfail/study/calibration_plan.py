@@ -1,0 +1,264 @@
+"""Planning of a study's calibration stage (``calibrate:``), at load time, before any run starts.
+
+Resolves each ``calibrate:`` entry (one mode-I case, or a list of entries each naming the study cases it
+calibrates — one per material), checks it, and lists the fits: one :class:`CalibrationJob` per criterion and
+(delta, m) at which that entry's cases run. Running them is :mod:`pdfail.study.calibration`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..config.case_file import parse_case
+from ..config.study_file import TARGET_UNITS, CaseEntry
+from ..errors import ConfigError
+from .case_entries import dry_bind, resolve_case
+from .expand import Study
+
+#: Columns of calibration.csv, in order.
+CALIBRATION_COLUMNS = (
+    "calibration_case",
+    "criterion",
+    "name",
+    "horizon_mm",
+    "m",
+    "strength",
+    "value",
+    "observable",
+    "achieved",
+    "target",
+    "unit",
+    "rel_error",
+    "runs",
+    "converged",
+    "note",
+    "source",
+)
+
+
+@dataclass
+class CalibrationJob:
+    """One fit: a criterion at one (delta, m) on the calibration case (picklable, sent to a worker)."""
+
+    study: str
+    label: str
+    criterion: str
+    strength: str | None  # None: the criterion declares no strength (not calibrated)
+    params: dict[str, Any]
+    horizon: float
+    m: float
+    case_data: dict[str, Any]  # the resolved case at (horizon, m) with this criterion
+    case_file: str | None
+    initial: float
+    observable: str
+    load: tuple[str, str] | None
+    target: float  # SI (N or s)
+    unit: str
+    source: str
+    factor: float
+    tolerance: float
+    max_runs: int
+    case_name: str = ""  # the calibration case's name (calibration.csv)
+    group: str = ""  # the calibration entry's folder below calibration/ ("" for a single entry)
+    entry: int = 0  # the index of its calibrate: entry
+
+    @property
+    def key(self) -> tuple[str, str, float, float]:
+        return self.case_name, self.label, round(self.horizon, 12), round(self.m, 9)
+
+    @property
+    def folder(self) -> str:
+        sub = f"{self.group}/" if self.group else ""
+        return f"calibration/{sub}{self.label}/d{self.horizon * 1e3:.6g}mm_m{self.m:.6g}"
+
+    def row(self, **values: Any) -> dict[str, Any]:
+        base = {
+            "calibration_case": self.case_name,
+            "criterion": self.label,
+            "name": self.criterion,
+            "horizon_mm": self.horizon * 1e3,
+            "m": self.m,
+            "strength": self.strength or "",
+            "value": math.nan,
+            "observable": self.observable,
+            "achieved": math.nan,
+            "target": self.target / TARGET_UNITS[self.observable][self.unit],
+            "unit": self.unit,
+            "rel_error": math.nan,
+            "runs": 0,
+            "converged": False,
+            "note": "",
+            "source": self.source,
+        }
+        return {**base, **values}
+
+
+# ---------------------------------------------------------------- planning (at load_study: no run started)
+def _observable_set(cal, cfg, file: str, where: str) -> tuple[str, str] | None:
+    from ..analysis.load_displacement import load_observable
+
+    if cal.observable != "peak_force":
+        return None
+    obs = (cal.load.set, cal.load.component) if cal.load is not None else load_observable(cfg)
+    if obs is None:
+        raise ConfigError(
+            "the calibration case has no load observable: give calibrate.load", file=file, field=f"{where}.load"
+        )
+    if obs[0] not in cfg.node_sets:
+        raise ConfigError(
+            f"unknown node set {obs[0]!r}; defined: {', '.join(cfg.node_sets) or '(none)'}",
+            file=file,
+            field=f"{where}.load.set" if cal.load is not None else f"{where}.case",
+        )
+    return obs
+
+
+@dataclass
+class _Entry:
+    """One ``calibrate:`` entry, resolved: its config, field path, case, observable set and folder group."""
+
+    cal: Any  # CalibrateCfg
+    where: str  # "calibrate" or "calibrate.<i>"
+    base: tuple[Any, str | None]  # (CaseCfg, file) of the calibration case
+    obs: tuple[str, str] | None
+    group: str
+
+
+def _job(study: Study, e: _Entry, entry: int, ce, label: str, cls, h: float, m: float) -> CalibrationJob:
+    from ..case.limits import check_memory, check_time_scale
+    from ..config.case_file import CriterionCfg
+
+    cal, file = e.cal, str(study.path)
+    ccfg, cfile = e.base
+    disc = ccfg.discretization.model_copy(update={"horizon": h, "m": m, "dx": None})
+    data = ccfg.model_copy(update={"discretization": disc, "criterion": CriterionCfg(name=ce.name, params=ce.params)})
+    try:
+        rcfg = parse_case(data.model_dump(mode="json"), file=cfile)
+        check_time_scale(rcfg, file=cfile)
+        check_memory(rcfg, file=cfile)
+    except ConfigError as exc:
+        raise ConfigError(f"{exc} (at horizon {h:g} m, m {m:g})", file=file, field=f"{e.where}.case") from None
+    initial: float | None = cal.initial.get(label)
+    if cls.strength is not None and initial is None:
+        crit = dry_bind(cls, ce.params, rcfg, file, f"{e.where}.case", "calibration case")
+        initial = crit.resolved_strength
+        if initial is None or not initial > 0:
+            raise ConfigError(
+                f"criterion {label!r} has no value of {cls.strength} on the calibration case: "
+                f"give {e.where}.initial.{label}",
+                file=file,
+                field=f"{e.where}.initial",
+            )
+    if cls.strength is not None:
+        cls.with_strength(ce.params, initial)
+    return CalibrationJob(
+        study=study.cfg.name,
+        label=label,
+        criterion=ce.name,
+        strength=cls.strength,
+        params=dict(ce.params),
+        horizon=h,
+        m=m,
+        case_data=rcfg.model_dump(mode="json"),
+        case_file=cfile,
+        initial=float(initial or 0.0),
+        observable=cal.observable,
+        load=e.obs,
+        target=cal.target_si,
+        unit=cal.target.unit,
+        source=cal.target.source,
+        factor=cal.factor,
+        tolerance=cal.tolerance,
+        max_runs=cal.max_runs,
+        case_name=rcfg.name,
+        group=e.group,
+        entry=entry,
+    )
+
+
+def _check_labels(study: Study, cal, where: str, crits: list, registry: Any) -> None:
+    file = str(study.path)
+    for key in cal.initial:
+        if key not in study.labels:
+            raise ConfigError(
+                f"{key!r} is not a criterion label of the study; labels: {', '.join(study.labels)}",
+                file=file,
+                field=f"{where}.initial.{key}",
+            )
+    for ce, label in crits:
+        if label in cal.initial and registry[ce.name].strength is None:
+            raise ConfigError(
+                f"criterion {ce.name!r} declares no strength to calibrate", file=file, field=f"{where}.initial.{label}"
+            )
+
+
+def specimen_of(study: Study, case_label: str) -> str:
+    """The study case a run's case label belongs to (a rotated copy belongs to its unrotated specimen)."""
+    sc = study.cases.get(case_label)
+    return (sc.specimen or case_label) if sc is not None else case_label
+
+
+def case_calibration(study: Study) -> dict[str, int]:
+    """Which ``calibrate:`` entry (index) calibrates each of the study's cases (labels); checked: every case
+    named at most once, by a label of the study, and with a list every case named by one entry."""
+    entries = study.cfg.calibrations
+    listed = isinstance(study.cfg.calibrate, list)
+    file = str(study.path)
+    specimens = list(dict.fromkeys(specimen_of(study, c) for c in study.cases))
+    owner: dict[str, int] = {}
+    for i, cal in enumerate(entries):
+        where = f"calibrate.{i}" if listed else "calibrate"
+        for name in cal.cases if cal.cases is not None else ([] if listed else specimens):
+            if name not in specimens:
+                raise ConfigError(
+                    f"{name!r} is not a case of the study; cases: {', '.join(specimens)}",
+                    file=file,
+                    field=f"{where}.cases",
+                )
+            if name in owner:
+                raise ConfigError(
+                    f"case {name!r} is already calibrated by calibrate.{owner[name]}", file=file, field=f"{where}.cases"
+                )
+            owner[name] = i
+        if listed and cal.cases is None:
+            raise ConfigError("give the cases this entry calibrates", file=file, field=f"{where}.cases")
+    missing = [c for c in specimens if c not in owner]
+    if listed and missing:
+        raise ConfigError(
+            f"case {missing[0]!r} has no calibration entry: add it to one entry's cases", file=file, field="calibrate"
+        )
+    return owner
+
+
+def _entries(study: Study, dirs: list[Path]) -> list[_Entry]:
+    listed = isinstance(study.cfg.calibrate, list)
+    file = str(study.path)
+    out: list[_Entry] = []
+    for i, cal in enumerate(study.cfg.calibrations):
+        where = f"calibrate.{i}" if listed else "calibrate"
+        entry = CaseEntry(case=cal.case) if isinstance(cal.case, str) else cal.case
+        base = resolve_case(entry, f"{where}.case", dirs, study.path.parent, file)
+        name = base[0].name
+        if listed and any(e.group == name for e in out):
+            raise ConfigError(
+                f"calibration case {name!r} is used by two entries: list their cases in one", file=file, field=where
+            )
+        out.append(_Entry(cal, where, base, _observable_set(cal, base[0], file, where), name if listed else ""))
+    return out
+
+
+def plan_calibration(study: Study, crits: list, registry: Any, dirs: list[Path]) -> list[CalibrationJob]:
+    """The fits of a study with ``calibrate:``: per entry, every criterion x every (delta, m) of its cases' runs."""
+    entries = _entries(study, dirs)
+    for e in entries:
+        _check_labels(study, e.cal, e.where, crits, registry)
+    owner = case_calibration(study)
+    jobs: list[CalibrationJob] = []
+    for i, e in enumerate(entries):
+        runs = [r for r in study.runs if owner.get(specimen_of(study, r.case)) == i]
+        points = sorted({(round(r.horizon, 12), round(r.m, 9)): (r.horizon, r.m) for r in runs}.values())
+        jobs += [_job(study, e, i, ce, label, registry[ce.name], h, m) for ce, label in crits for h, m in points]
+    return jobs
