@@ -109,8 +109,57 @@ def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:
     ]
 
 
+def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
+    """The finest pair of every refinement family (convergence.csv): path change and whether it converged."""
+    if conv is None or not len(conv):
+        return []
+    from ..analysis.convergence import CONVERGED_MM
+
+    last = conv[conv["finest_pair"].astype(bool)]
+    head = [
+        "case",
+        "criterion",
+        "family",
+        "finest pair (delta mm, m)",
+        "path change mm",
+        "Hausdorff mm",
+        "kink change deg",
+        "converged",
+    ]
+    table = [
+        [
+            r.case,
+            r.label,
+            f"{r.family} ({r.fixed})",
+            f"({r.coarse_horizon_mm:g}, {r.coarse_m:g}) -> ({r.fine_horizon_mm:g}, {r.fine_m:g})",
+            r.path_change_mm,
+            r.path_change_hausdorff_mm,
+            r.kink_change_deg,
+            "yes" if r.converged else "no",
+        ]
+        for r in last.itertuples()
+    ]
+    n = int(last["converged"].astype(bool).sum())
+    return [
+        "## Convergence",
+        "",
+        f"Path change between the two finest runs of each refinement family (symmetric mean distance between "
+        f"their crack paths); converged when below {CONVERGED_MM:g} mm: {n} of {len(last)} families. Every pair: "
+        "[convergence.csv](convergence.csv); figures: `<case>/path_convergence.png`.",
+        "",
+        _md_table(head, table),
+        "",
+    ]
+
+
 def render_report(
-    study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict[str, list[Path]], warnings: list[str], out: Path
+    study: Study,
+    df: pd.DataFrame,
+    comp: pd.DataFrame,
+    figs: dict[str, list[Path]],
+    warnings: list[str],
+    out: Path,
+    conv: pd.DataFrame | None = None,
 ) -> str:
     counts = Counter(df["status"])
     pending = counts.get("pending", 0) + counts.get("interrupted", 0)
@@ -154,6 +203,7 @@ def render_report(
             rel = p.relative_to(out).as_posix()
             lines += [f"![{p.stem}]({rel})", ""]
     lines += _band_lines(study, df)
+    lines += _convergence_lines(conv)
     failed = df[df["status"].isin(["failed", "unstable"])]
     if len(failed):
         lines += ["## Failed and unstable runs", ""]

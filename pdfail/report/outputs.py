@@ -1,7 +1,7 @@
 """Every output of a finished (or interrupted) study: tables, figures, then report.md.
 
-Figures are drawn by :mod:`pdfail.report.figures` (the only matplotlib user); a figure that fails is a warning
-in the report, never a lost table. report.md says "incomplete" until every run has finished.
+Figures are drawn by :mod:`pdfail.report.figures` and :mod:`pdfail.report.convergence_figures`; a figure that
+fails is a warning in the report, never a lost table. report.md says "incomplete" until every run has finished.
 """
 
 from __future__ import annotations
@@ -13,9 +13,11 @@ from typing import Any
 
 import pandas as pd
 
+from ..analysis.convergence import convergence_frame, read_paths
 from ..io.files import write_text
 from ..study.expand import Study
-from .figures import plot_convergence, plot_damage, plot_damage_evolution, plot_load_displacement, plot_overlay
+from .convergence_figures import plot_convergence, plot_path_convergence
+from .figures import plot_damage, plot_damage_evolution, plot_load_displacement, plot_overlay
 from .markdown import render_report
 from .tables import comparison_frame, comparison_rows, lattice_band_frame, write_summary
 
@@ -28,6 +30,9 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
     band = lattice_band_frame(study, df)
     if len(band):
         write_text(out / "lattice_band.csv", band.to_csv(index=False))
+    conv = convergence_frame(df, read_paths(out))
+    if len(conv):
+        write_text(out / "convergence.csv", conv.to_csv(index=False))
     oc = study.cfg.outputs
     figs: dict[str, list[Path]] = {c: [] for c in study.cases}
     warnings: list[str] = []
@@ -45,6 +50,8 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
             ]
         if oc.convergence:
             jobs.append(partial(plot_convergence, study, case, sub, out))
+            if len(conv):
+                jobs.append(partial(plot_path_convergence, study, case, conv, out))
         if oc.load_displacement:
             jobs.append(partial(plot_load_displacement, study, case, pts, out))
         in_report = len(jobs)  # the per-run strips below stay in their run folders
@@ -67,5 +74,5 @@ def write_outputs(study: Study, out: Path, rows: dict[str, dict[str, Any]]) -> p
         f"{r.run_id}: crack tip faster than the Rayleigh speed ({r.max_tip_speed_over_cR:.2f} cR)"
         for r in fast.itertuples()
     ]
-    write_text(out / "report.md", render_report(study, df, comp, figs, warnings, out))
+    write_text(out / "report.md", render_report(study, df, comp, figs, warnings, out, conv))
     return df

@@ -71,14 +71,15 @@ def test_comparison_and_report(local_study):
     report = (out / "report.md").read_text()
     assert "Status: complete" in report and "incomplete" not in report
     for link in ("summary.csv", "comparison.csv", "tiny_plate/overlay.png", "tiny_plate/convergence.png",
-                 "tiny_plate/load_displacement.png"):
+                 "tiny_plate/path_convergence.png", "tiny_plate/load_displacement.png", "convergence.csv"):
         assert f"({link})" in report
 
 
 def test_figures_are_pngs_of_the_configured_size(local_study):
     _, out = local_study
     names = {p.name for p in (out / "tiny_plate").glob("*.png")}
-    assert names == {"overlay.png", "convergence.png", "damage_cs.png", "damage_cs_high.png", "load_displacement.png"}
+    assert names == {"overlay.png", "convergence.png", "path_convergence.png", "damage_cs.png", "damage_cs_high.png",
+                     "load_displacement.png"}
     for name in names:
         assert png_size(out / "tiny_plate" / name) == (200, 150)  # figsize_in [4, 3] at 50 dpi
 
@@ -144,3 +145,14 @@ def test_dask_client_to_a_scheduler_address(local_study, tmp_path):
     remote = pd.read_csv(tmp_path / "remote" / "summary.csv")
     assert (remote["status"] == "ok").all()
     pd.testing.assert_frame_equal(pd.read_csv(out / "summary.csv")[STABLE], remote[STABLE])
+
+
+def test_a_real_m_sweep_writes_convergence_csv_and_its_report_section(local_study):
+    _, out = local_study
+    conv = pd.read_csv(out / "convergence.csv")
+    assert set(conv["family"]) == {"m"} and set(conv["label"]) == {"cs", "cs_high"}
+    assert (conv["coarse_m"] < conv["fine_m"]).all() and conv["finest_pair"].all()
+    finite = conv["path_change_mm"].dropna()
+    assert len(finite) and (finite >= 0).all()
+    report = (out / "report.md").read_text()
+    assert "## Convergence" in report and "(convergence.csv)" in report

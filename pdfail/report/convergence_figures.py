@@ -1,0 +1,93 @@
+"""Convergence figures of a study: metrics against delta and m, and the path change between refinements.
+
+Drawn with :mod:`pdfail.report.figures`' figure helpers (Agg backend); the numbers are
+:mod:`pdfail.analysis.convergence`'s (convergence.csv).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from ..analysis.convergence import CONVERGED_MM
+from ..study.expand import Study
+from .figures import COLORS, _figure, _save
+
+
+def _conv_metric(df: pd.DataFrame, rank_by: list[str]) -> str:
+    for metric in [*rank_by, "crack_length_mm"]:
+        if pd.to_numeric(df[metric], errors="coerce").notna().any():
+            return metric
+    return rank_by[0]
+
+
+def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> Path | None:
+    tags = sub["sweep"].str.split(";")
+    panels = [
+        (t, xcol, xlab)
+        for t, xcol, xlab in (
+            ("delta", "horizon_mm", "horizon delta (mm)"),
+            ("m", "m", "m-ratio delta/dx"),
+            ("explicit", "dx_mm", "grid spacing dx (mm)"),
+        )
+        if tags.apply(lambda ts, t=t: t in ts).any()
+    ]
+    if not panels:
+        return None
+    fig, axes = _figure(study, len(panels))
+    for ax, (tag, xcol, xlab) in zip(axes, panels, strict=True):
+        d = sub[tags.apply(lambda ts, t=tag: t in ts)]
+        if tag == "delta":  # the base run belongs to the delta family when it shares its m (and vice versa)
+            d = sub[sub["m"].isin(d["m"].unique())]
+        elif tag == "m":
+            d = sub[sub["horizon_mm"].isin(d["horizon_mm"].unique())]
+        metric = _conv_metric(d, list(study.cfg.outputs.rank_by))
+        for i, label in enumerate(study.labels):
+            r = d[(d["label"] == label) & d["status"].isin(["ok", "unstable"])].sort_values(xcol)
+            ax.plot(
+                r[xcol],
+                pd.to_numeric(r[metric], errors="coerce").abs(),
+                "o-",
+                color=COLORS[i % len(COLORS)],
+                label=label,
+            )
+        ax.set_xlabel(xlab)
+        ax.set_ylabel(metric.replace("_", " "))
+        ax.set_title(f"{tag}-convergence", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(case)
+    fig.tight_layout()
+    dest = out / case / "convergence.png"
+    _save(fig, dest, study.cfg.outputs.dpi)
+    return dest
+
+
+def plot_path_convergence(study: Study, case: str, conv: pd.DataFrame, out: Path) -> Path | None:
+    """Path change between successive refinements (convergence.csv) against the finer run's delta or m, one
+    panel per family, with the convergence tolerance drawn."""
+    sub = conv[conv["case"] == case]
+    fams = [f for f in ("delta", "m") if (sub["family"] == f).any()]
+    if not fams:
+        return None
+    fig, axes = _figure(study, len(fams))
+    for ax, fam in zip(axes, fams, strict=True):
+        d = sub[sub["family"] == fam]
+        xcol, xlab = ("fine_horizon_mm", "finer horizon delta (mm)") if fam == "delta" else ("fine_m", "finer m")
+        for i, label in enumerate(study.labels):
+            r = d[d["label"] == label].sort_values(xcol)
+            ax.plot(r[xcol], r["path_change_mm"], "o-", color=COLORS[i % len(COLORS)], label=label)
+        ax.axhline(CONVERGED_MM, color="0.4", ls="--", lw=1, label=f"{CONVERGED_MM:g} mm")
+        if fam == "delta":
+            ax.invert_xaxis()  # refinement to the right
+        ax.set_xlabel(xlab)
+        ax.set_ylabel("path change from the coarser run (mm)")
+        ax.set_title(f"{fam}-refinement ({d['fixed'].iloc[0]})" if len(d) else fam, fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(case)
+    fig.tight_layout()
+    dest = out / case / "path_convergence.png"
+    _save(fig, dest, study.cfg.outputs.dpi)
+    return dest
