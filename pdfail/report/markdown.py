@@ -30,46 +30,43 @@ def _md_table(header: list[str], rows: list[list[Any]]) -> str:
 
 
 def _calibration_lines(study: Study) -> list[str]:
-    """The fitted strengths (calibration.csv) used by every run of the study, or nothing."""
+    """The fitted strengths (calibration.csv) used by every run of the study, or nothing: one table per
+    ``calibrate:`` entry (mode-I case)."""
     rows = study.calibration_rows
-    cal = study.cfg.calibrate
-    if not rows or cal is None:
+    if not rows or not study.cfg.calibrations:
         return []
-    head = [
-        "criterion",
-        "delta mm",
-        "m",
-        "strength",
-        "value",
-        f"achieved {cal.target.unit}",
-        "runs",
-        "converged",
-        "note",
-    ]
-    table = [
-        [
-            r["criterion"],
-            r["horizon_mm"],
-            r["m"],
-            r["strength"] or "-",
-            r["value"],
-            r["achieved"],
-            r["runs"],
-            "yes" if r["converged"] else "no",
-            r["note"],
+    head = ["criterion", "delta mm", "m", "strength", "value", "achieved", "runs", "converged", "note"]
+    lines = ["## Calibration", ""]
+    names = {j.entry: j.case_name for j in study.calibration}
+    for i, cal in enumerate(study.cfg.calibrations):
+        name = names.get(i, "")
+        own = [r for r in rows if r.get("calibration_case", "") == name]
+        if not own:
+            continue
+        cases = ", ".join(cal.cases) if cal.cases else "every case"
+        table = [
+            [
+                r["criterion"],
+                r["horizon_mm"],
+                r["m"],
+                r["strength"] or "-",
+                r["value"],
+                f"{_fmt(r['achieved'])} {cal.target.unit}",
+                r["runs"],
+                "yes" if r["converged"] else "no",
+                r["note"],
+            ]
+            for r in own
         ]
-        for r in rows
-    ]
-    return [
-        "## Calibration",
-        "",
-        f"Every run uses its criterion's strength fitted on the mode-I case so that its "
-        f"{cal.observable.replace('_', ' ')} is {cal.target.value:g} {cal.target.unit} (within "
-        f"{cal.tolerance:.0%}; source: {cal.target.source}). Table: [calibration.csv](calibration.csv).",
-        "",
-        _md_table(head, table),
-        "",
-    ]
+        lines += [
+            f"Runs of {cases} use their criterion's strength fitted on the mode-I case {name} so that its "
+            f"{cal.observable.replace('_', ' ')} is {cal.target.value:g} {cal.target.unit} (within "
+            f"{cal.tolerance:.0%}; source: {cal.target.source}).",
+            "",
+            _md_table(head, table),
+            "",
+        ]
+    return [*lines, "Table: [calibration.csv](calibration.csv).", ""]
 
 
 def _metric_cells(rec: dict[str, Any], label: str) -> list[Any]:
@@ -126,8 +123,57 @@ def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:
     ]
 
 
+def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
+    """The finest pair of every refinement family (convergence.csv): path change and whether it converged."""
+    if conv is None or not len(conv):
+        return []
+    from ..analysis.convergence import CONVERGED_MM
+
+    last = conv[conv["finest_pair"].astype(bool)]
+    head = [
+        "case",
+        "criterion",
+        "family",
+        "finest pair (delta mm, m)",
+        "path change mm",
+        "Hausdorff mm",
+        "kink change deg",
+        "converged",
+    ]
+    table = [
+        [
+            r.case,
+            r.label,
+            f"{r.family} ({r.fixed})",
+            f"({r.coarse_horizon_mm:g}, {r.coarse_m:g}) -> ({r.fine_horizon_mm:g}, {r.fine_m:g})",
+            r.path_change_mm,
+            r.path_change_hausdorff_mm,
+            r.kink_change_deg,
+            "yes" if r.converged else "no",
+        ]
+        for r in last.itertuples()
+    ]
+    n = int(last["converged"].astype(bool).sum())
+    return [
+        "## Convergence",
+        "",
+        f"Path change between the two finest runs of each refinement family (symmetric mean distance between "
+        f"their crack paths); converged when below {CONVERGED_MM:g} mm: {n} of {len(last)} families. Every pair: "
+        "[convergence.csv](convergence.csv); figures: `<case>/path_convergence.png`.",
+        "",
+        _md_table(head, table),
+        "",
+    ]
+
+
 def render_report(
-    study: Study, df: pd.DataFrame, comp: pd.DataFrame, figs: dict[str, list[Path]], warnings: list[str], out: Path
+    study: Study,
+    df: pd.DataFrame,
+    comp: pd.DataFrame,
+    figs: dict[str, list[Path]],
+    warnings: list[str],
+    out: Path,
+    conv: pd.DataFrame | None = None,
 ) -> str:
     counts = Counter(df["status"])
     pending = counts.get("pending", 0) + counts.get("interrupted", 0)
@@ -171,6 +217,7 @@ def render_report(
             rel = p.relative_to(out).as_posix()
             lines += [f"![{p.stem}]({rel})", ""]
     lines += _band_lines(study, df)
+    lines += _convergence_lines(conv)
     failed = df[df["status"].isin(["failed", "unstable"])]
     if len(failed):
         lines += ["## Failed and unstable runs", ""]
