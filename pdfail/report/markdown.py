@@ -79,6 +79,14 @@ def _metric_cells(rec: dict[str, Any], label: str) -> list[Any]:
     ]
 
 
+def _metric_table(study: Study, rec: dict[str, Any]) -> str:
+    """A case's comparison table: one row per criterion, the best one in bold."""
+    rows = [
+        [f"**{lab}** (best)" if lab == rec["best_criterion"] else lab, *_metric_cells(rec, lab)] for lab in study.labels
+    ]
+    return _md_table(["criterion", *REPORT_METRICS], rows)
+
+
 def _band_lines(study: Study, df: pd.DataFrame) -> list[str]:
     """The lattice band (rotation sweep): kink angle in the specimen's frame per rotation, and spreads."""
     band = lattice_band_frame(study, df)
@@ -205,14 +213,7 @@ def render_report(
             + ".",
             "",
         ]
-        table = [
-            [
-                f"**{lab}** (best)" if lab == rec["best_criterion"] else lab,
-                *_metric_cells(rec, lab),
-            ]
-            for lab in study.labels
-        ]
-        lines += [_md_table(["criterion", *REPORT_METRICS], table), ""]
+        lines += [_metric_table(study, rec), ""]
         for p in figs.get(case, []):
             rel = p.relative_to(out).as_posix()
             lines += [f"![{p.stem}]({rel})", ""]
