@@ -26,13 +26,13 @@ def run(name, tmp_path, criterion=None, ref=None, horizon=None, m=None):
     return analyse_run(tmp_path / name, cfg, reference)
 
 
-# measured (docs/validation.md, ANALYSIS_VERSION 4 on the recorded coarse run): kink 67.1 deg (error -2.9); under
-# analysis 30a854f the longest route from the upper tip ran down the bridge between the notches (-45.8 deg), now
-# branch 0 is the route longest off that bridge, the crack to the top edge
-def test_kalthoff_winkler_angle_70_pm_5(tmp_path):
-    _, m = run("kalthoff_winkler", tmp_path, ref="kalthoff_winkler_70")
+def test_kalthoff_winkler_coarse_mnsc_70_pm_5(tmp_path):
+    """At the case's coarse grid (delta = 3 mm, m = 3) mnsc already kinks within 70 +- 5 deg below c_R; critical
+    stretch does not (52 deg, its tracked speed above c_R flagged ``tracking``: docs/validation.md), so its
+    check is at the fine grid below."""
+    _, m = run("kalthoff_winkler", tmp_path, "mnsc", ref="kalthoff_winkler_70")
     assert abs(m["kink_angle_error_deg"]) <= 5.0
-    assert m["max_tip_speed_over_cR"] <= 1.0
+    assert m["max_tip_speed_over_cR"] <= 1.0 and m["tip_speed_flag"] == ""
 
 
 def test_glass_branches(tmp_path):
