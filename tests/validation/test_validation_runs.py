@@ -63,10 +63,9 @@ def test_glass_12mpa_branches_repeatedly_below_cR(tmp_path):
 
 @pytest.mark.parametrize("name, ref", [
     ("dlsp_a30", "dlsp_a30_mts"), ("dlsp_a45", "dlsp_a45_mts"),
-    # measured (docs/validation.md, ANALYSIS_VERSION 4): mnsc kink error +12.7 deg vs critical stretch +9.3 deg at
-    # the coarse grid (+12.8 vs +8.0 with analysis version 3, +15.9 vs +8.0 with the old thinning)
-    pytest.param("dlsp_a62p5", "dlsp_a62p5_mts",
-                 marks=pytest.mark.xfail(strict=True, reason="coarse run: mnsc kinks less than critical stretch")),
+    # at the coarse grid mnsc's kink error is +6.7 deg against critical stretch's +8.5 deg (analysis version 6, the
+    # influence-aware s0); it was +12.7 vs +9.3 with analysis version 4 and the earlier s0 (docs/validation.md)
+    ("dlsp_a62p5", "dlsp_a62p5_mts"),
     ("scb_pmma_b30", "scb_pmma_b30_experiment")])
 def test_mnsc_vs_critical_stretch_kink(tmp_path, name, ref):
     """The paper's claim: MNSC follows the mixed-mode kink better than critical stretch."""
