@@ -15,6 +15,21 @@ from ..study.expand import Study
 from .figures import COLORS, _figure, _save
 
 
+def _label_panel(ax, xlabel: str, ylabel: str, title: str) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def _save_case_figure(fig, study: Study, case: str, dest: Path) -> Path:
+    fig.suptitle(case)
+    fig.tight_layout()
+    _save(fig, dest, study.cfg.outputs.dpi)
+    return dest
+
+
 def _conv_metric(df: pd.DataFrame, rank_by: list[str]) -> str:
     for metric in [*rank_by, "crack_length_mm"]:
         if pd.to_numeric(df[metric], errors="coerce").notna().any():
@@ -52,16 +67,8 @@ def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> P
                 color=COLORS[i % len(COLORS)],
                 label=label,
             )
-        ax.set_xlabel(xlab)
-        ax.set_ylabel(metric.replace("_", " "))
-        ax.set_title(f"{tag}-convergence", fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(case)
-    fig.tight_layout()
-    dest = out / case / "convergence.png"
-    _save(fig, dest, study.cfg.outputs.dpi)
-    return dest
+        _label_panel(ax, xlab, metric.replace("_", " "), f"{tag}-convergence")
+    return _save_case_figure(fig, study, case, out / case / "convergence.png")
 
 
 def plot_path_convergence(study: Study, case: str, conv: pd.DataFrame, out: Path) -> Path | None:
@@ -81,13 +88,6 @@ def plot_path_convergence(study: Study, case: str, conv: pd.DataFrame, out: Path
         ax.axhline(CONVERGED_MM, color="0.4", ls="--", lw=1, label=f"{CONVERGED_MM:g} mm")
         if fam == "delta":
             ax.invert_xaxis()  # refinement to the right
-        ax.set_xlabel(xlab)
-        ax.set_ylabel("path change from the coarser run (mm)")
-        ax.set_title(f"{fam}-refinement ({d['fixed'].iloc[0]})" if len(d) else fam, fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(case)
-    fig.tight_layout()
-    dest = out / case / "path_convergence.png"
-    _save(fig, dest, study.cfg.outputs.dpi)
-    return dest
+        title = f"{fam}-refinement ({d['fixed'].iloc[0]})" if len(d) else fam
+        _label_panel(ax, xlab, "path change from the coarser run (mm)", title)
+    return _save_case_figure(fig, study, case, out / case / "path_convergence.png")

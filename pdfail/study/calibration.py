@@ -171,19 +171,7 @@ def apply_calibration(study: Study, rows: list[dict[str, Any]]) -> Study:
                 data["criterion"]["params"], fit["value"]
             )
             data = parse_case(data, file=spec.case_file).model_dump(mode="json")
-        keep = (
-            "calibration_case",
-            "strength",
-            "value",
-            "observable",
-            "achieved",
-            "target",
-            "unit",
-            "runs",
-            "converged",
-            "note",
-            "source",
-        )
+        keep = tuple(c for c in CALIBRATION_COLUMNS if c not in ("criterion", "name", "horizon_mm", "m", "rel_error"))
         runs.append(
             replace(
                 spec,
