@@ -1,9 +1,11 @@
-"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels)."""
+"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels), with every loop split
+into spans as far as the threads allow (pdfail.parallel.grain_scale = 0: this plate is smaller than a grain)."""
 import numba
 import numpy as np
 import pytest
 from pdfail_plugins.critical_stretch import CriticalStretch
 
+from pdfail import parallel
 from pdfail.model.geometry import Segment
 from pdfail.solver.loading import Constraint, Loading
 from pdfail.solver.simulation import Simulation
@@ -32,7 +34,8 @@ def test_two_runs_are_bitwise_equal():
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 threads")
-def test_thread_count_does_not_change_the_result():
+def test_thread_count_does_not_change_the_result(monkeypatch):
+    monkeypatch.setattr(parallel, "grain_scale", 0.0)
     u1, a1, _ = run_once(1)
     u2, a2, _ = run_once(2)
     assert np.array_equal(u1, u2) and np.array_equal(a1, a2)

@@ -3,7 +3,7 @@ import numpy as np
 
 from pdfail.model.geometry import Segment
 from pdfail.model.lps import strain_energy_density
-from pdfail.solver.observables import SERIAL_NODES, EnergyLedger
+from pdfail.solver.observables import EnergyLedger
 from tests.helpers import plate, simulation
 
 
@@ -18,11 +18,11 @@ def test_ledger_density_matches_lps_density_on_a_cracked_plate_with_broken_bonds
     ledger = EnergyLedger(sim)
     expected = strain_energy_density(model, sim.u[0], sim.u[1], sim.alive)
     every = np.arange(n, dtype=np.int64)
-    assert n < SERIAL_NODES  # the serial kernel here, the parallel one below
     assert np.allclose(ledger.node_energy(sim, every), expected, rtol=1e-9, atol=1e-12 * expected.max())
     from pdfail.solver import observables
 
     out = np.empty(n)
-    observables.node_energy(every, model.bonds, sim.alive, model.tables, model.constants, sim.u,
-                            model.energy_coefficient(), out)
+    args = (every, model.bonds, sim.alive, model.tables, model.constants, sim.u, model.energy_coefficient(), out)
+    for lo, hi in [(0, n // 3), (n // 3, n)]:  # in two spans, as two threads would
+        observables.node_energy.dispatcher(lo, hi, *args)
     assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())

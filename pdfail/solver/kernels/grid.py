@@ -20,6 +20,11 @@ import numba as nb
 import numpy as np
 
 from ...model.bond_expressions import INLINE, KERNEL, dilatation_term, h_terms, pair_terms, stress_from_h
+from ...parallel import CHEAP, GRAIN, span_kernel
+
+#: Fewest runs (up to RUN_LENGTH = 64 nodes each) and band pairs worth a thread of their own.
+RUN_GRAIN = GRAIN // 64
+BAND_GRAIN = 2
 
 
 @nb.njit(**INLINE)
@@ -88,13 +93,13 @@ def _run_dilatation(r, runs, st, lps, state, shape, theta, stress, want_stress):
     _store_theta(i0, acc, lps, theta)
 
 
-@nb.njit(**KERNEL)
-def dilatation_runs(runs, st, lps, state, shape, theta, stress):
+@span_kernel(lambda runs, *_: len(runs.start), grain=RUN_GRAIN, **KERNEL)
+def dilatation_runs(lo, hi, runs, st, lps, state, shape, theta, stress):
     """theta_i (REFERENCE §2) and, when ``stress`` (3, n) has a column per node (not a dummy), the
     correspondence stress (paper eqs. 10-13) of every node of every active run; the same sums as
     :func:`pdfail.solver.kernels.csr.dilatation_and_stress`."""
     want_stress = stress.shape[1] == len(theta)
-    for r in nb.prange(len(runs.start)):
+    for r in range(lo, hi):
         if runs.active[r]:
             _run_dilatation(r, runs, st, lps, state, shape, theta, stress, want_stress)
 
@@ -134,8 +139,8 @@ def _run_forces(r, runs, k0, st, state, f, stretch, extremes, want_extremes):
             rows[t * S + c] = buf[c, t]
 
 
-@nb.njit(**KERNEL)
-def force_runs(runs, bonds, st, state, f, stretch, extremes):
+@span_kernel(lambda runs, *_: len(runs.start), grain=RUN_GRAIN, **KERNEL)
+def force_runs(lo, hi, runs, bonds, st, state, f, stretch, extremes):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) into f (2, n) for the nodes of every active run,
     times the run's uniform surface-correction factor, with the bond stretch e/|xi| into each node's CSR row
     of ``stretch`` (which must have a slot per bond) and, when ``extremes`` (2, n) has a column per node, each
@@ -143,7 +148,7 @@ def force_runs(runs, bonds, st, state, f, stretch, extremes):
     wanted. Same terms as :func:`pdfail.solver.kernels.csr.force`."""
     want_extremes = extremes.shape[1] == f.shape[1]
     row_ptr = bonds.row_ptr
-    for r in nb.prange(len(runs.start)):
+    for r in range(lo, hi):
         if runs.active[r]:
             _run_forces(r, runs, row_ptr[runs.start[r]], st, state, f, stretch, extremes, want_extremes)
 
@@ -194,22 +199,22 @@ def _run_pair_dilatation(r, runs, st, state, A):
         A[i0 + t] += acc[t]
 
 
-@nb.njit(**KERNEL)
-def dilatation_pairs(parity, runs, st, state, A):
+@span_kernel(lambda parity, runs, *_: (len(runs.band_ptr) - parity) // 2, grain=BAND_GRAIN, **KERNEL)
+def dilatation_pairs(lo, hi, parity, runs, st, state, A):
     """Add sum_j omega |xi| e beta V (REFERENCE §2) of every pair to A of both its run nodes, for the bands of
     one parity."""
     band_ptr = runs.band_ptr
-    for bb in nb.prange((len(band_ptr) - parity) // 2):
+    for bb in range(lo, hi):
         b = parity + 2 * bb
         for r in range(band_ptr[b], band_ptr[b + 1]):
             if runs.active[r]:
                 _run_pair_dilatation(r, runs, st, state, A)
 
 
-@nb.njit(**KERNEL)
-def finish_dilatation(runs, lps, A, theta):
+@span_kernel(lambda runs, *_: len(runs.start), grain=CHEAP // 64, **KERNEL)
+def finish_dilatation(lo, hi, runs, lps, A, theta):
     """theta_i = (2f/m_i) A_i (REFERENCE §2) on the nodes of the active runs."""
-    for r in nb.prange(len(runs.start)):
+    for r in range(lo, hi):
         if runs.active[r]:
             i0 = runs.start[r]
             _store_theta(i0, A[i0 : i0 + runs.length[r]], lps, theta)
@@ -296,8 +301,8 @@ def _run_pair_forces(r, runs, st, state, fx, fy, smax, smin, want_extremes):
             smin[i0 + t] = min(smin[i0 + t], lo[t])
 
 
-@nb.njit(**KERNEL)
-def force_pairs(parity, runs, st, state, f, extremes):
+@span_kernel(lambda parity, runs, *_: (len(runs.band_ptr) - parity) // 2, grain=BAND_GRAIN, **KERNEL)
+def force_pairs(lo, hi, parity, runs, st, state, f, extremes):
     """Add the pair force (t_ij + t_ji) M_ij beta V (REFERENCE §2) of every pair to node i and its opposite to
     node j (times the runs' uniform surface-correction factor), and fold its stretch into both ends'
     extremes (2, n) when it has a column per node, for the bands of one parity. f (and the extremes) of run
@@ -308,7 +313,7 @@ def force_pairs(parity, runs, st, state, f, extremes):
     smax = extremes[0]
     smin = extremes[1]
     band_ptr = runs.band_ptr
-    for bb in nb.prange((len(band_ptr) - parity) // 2):
+    for bb in range(lo, hi):
         b = parity + 2 * bb
         for r in range(band_ptr[b], band_ptr[b + 1]):
             if runs.active[r]:
