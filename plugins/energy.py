@@ -15,6 +15,7 @@ its checkpoint.
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -31,11 +32,11 @@ class EnergyParams(BaseModel):
     tension_only: Flag = Field(True, description="a bond in compression (stretch <= 0) does not break")
 
 
-@span_kernel(lambda work, *_: len(work), grain=1 << 15, combine=sum)
+@span_kernel(lambda work, *_: len(work), grain=1 << 15)
 def _exceeds(lo, hi, work, stretch, alive, w_c, tension_only, mask):
     """mask[k] = alive and w >= w_c (and stretch > 0 when tension_only) for bonds lo <= k < hi; returns the count."""
     count = 0
-    for k in range(lo, hi):
+    for k in nb.prange(lo, hi):
         hit = alive[k] != 0 and work[k] >= w_c and (not tension_only or stretch[k] > 0.0)
         mask[k] = hit
         if hit:

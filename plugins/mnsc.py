@@ -55,7 +55,7 @@ def _node_measure(rule, a, b, c, nu_zz):
     return math.sqrt(0.5 * ((s1 - s2) ** 2 + (s2 - s3) ** 2 + (s3 - s1) ** 2))
 
 
-@span_kernel(lambda *args: len(args[5]) - 1, combine=sum)
+@span_kernel(lambda *args: len(args[5]) - 1)
 def two_stage_kernel(
     lo,
     hi,
@@ -85,7 +85,7 @@ def two_stage_kernel(
     never keeps a stale True. Returns the number of bonds marked. thr_c <= 0 disables compression.
     """
     count = 0
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         a, b, c = sxx[i], syy[i], sxy[i]
         now = False
         if valid[i]:

@@ -200,13 +200,13 @@ def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
     return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
 
 
-@span_kernel(lambda xs, *_: len(xs), combine=sum)
+@span_kernel(lambda xs, *_: len(xs))
 def _cut_bonds(lo, hi, xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
     """alive[k] = 0 on the bonds of nodes lo <= i < hi that cross segment [a, b]; returns how many were alive."""
-    cut = 0
+    cut = np.zeros(len(xs), np.int64)
     lox, hix = min(ax, bx) - reach, max(ax, bx) + reach
     loy, hiy = min(ay, by) - reach, max(ay, by) + reach
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         if xs[i] < lox or xs[i] > hix or ys[i] < loy or ys[i] > hiy:
             continue
         for k in range(row_ptr[i], row_ptr[i + 1]):
@@ -216,9 +216,9 @@ def _cut_bonds(lo, hi, xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
             hi_end = max(ii, j)
             if segments_intersect(xs[lo_end], ys[lo_end], xs[hi_end], ys[hi_end], ax, ay, bx, by, tol):
                 if alive[k]:
-                    cut += 1
+                    cut[i] += 1
                 alive[k] = 0
-    return cut
+    return cut.sum()
 
 
 def cut_precracks(disc: Discretization, cracks: list[Segment]) -> int:

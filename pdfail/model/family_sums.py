@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numba as nb
 import numpy as np
 
 from ..parallel import span_kernel
@@ -20,7 +21,7 @@ def weighted_volume(lo, hi, bonds, alive, st, out_m):
     """m_i = sum_j omega |xi|^2 beta V over intact bonds (REFERENCE §2, discrete sum)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     wv, length = st.wv, st.length
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             if alive[k]:
@@ -34,7 +35,7 @@ def stable_dt_per_node(lo, hi, bonds, st, c_micro, rho, out):
     """Silling & Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi|) over the whole family (REFERENCE §6)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     vol, length = st.vol, st.length
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             s = sid[k]
@@ -49,7 +50,7 @@ def strain_energy_density(lo, hi, bonds, alive, st, lps, a_vol, ux, uy, W):
     theta_i = (2f/m_i) sum omega |xi| e beta V."""
     row_ptr, col, sid = bonds
     inv_m = lps.inv_m
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         th = lps.two_f * inv_m[i] * family_dilatation(i, bonds, alive, st, ux, uy)
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):

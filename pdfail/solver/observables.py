@@ -65,7 +65,7 @@ def _w(i, bonds, alive, st, lps, u, a_vol):
 def node_energy(lo, hi, nodes, bonds, alive, st, lps, u, a_vol, out):
     """out[t] = W_i of node i = nodes[t] (:func:`_w`): for the whole body, or for the few end nodes of the bonds
     broken in a step (which stay on one thread)."""
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         out[t] = _w(nodes[t], bonds, alive, st, lps, u, a_vol)
 
 
@@ -115,11 +115,11 @@ def _damp(i, v, a, free, prev, half_dt):
     return s
 
 
-@span_kernel(lambda v, *_: v.shape[1], grain=CHEAP, combine=sum)
+@span_kernel(lambda v, *_: v.shape[1], grain=CHEAP)
 def _damping(lo, hi, v, a, free, prev, half_dt):
-    """sum over nodes of :func:`_damp` (the spans' sums added in order)."""
+    """sum over nodes of :func:`_damp`."""
     acc = 0.0
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         acc += _damp(i, v, a, free, prev, half_dt)
     return acc
 

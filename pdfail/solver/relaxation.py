@@ -163,7 +163,7 @@ def fictitious_density(model: Model, alive: np.ndarray) -> np.ndarray:
 def _measure(lo, hi, f, bx, by, f_old, v, u, lam, free, part):
     """Per chunk: Σ u ¹K u, Σ u², Σ F² over the free DOFs, Σ F_ext² (body forces free, reactions prescribed)."""
     n = f.shape[1]
-    for c in range(lo, hi):
+    for c in nb.prange(lo, hi):
         num = den = res = ext = 0.0
         for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
             for d in range(2):
@@ -186,7 +186,7 @@ def _measure(lo, hi, f, bx, by, f_old, v, u, lam, free, part):
 @span_kernel(lambda f, *_: f.shape[1], grain=CHEAP)
 def _advance(lo, hi, f, bx, by, f_old, v, u, lam, free, c, first):
     """Central-difference update of the free DOFs (module doc); stores F^n for the next stiffness estimate."""
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         for d in range(2):
             F = f[d, i] + (bx[i] if d == 0 else by[i])
             if free[d, i]:

@@ -1,5 +1,5 @@
-"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels), with every loop split
-into spans as far as the threads allow (pdfail.parallel.grain_scale = 0: this plate is smaller than a grain)."""
+"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels), with every loop in
+its parallel form on 2 threads (pdfail.parallel.grain_scale = 0: this plate is smaller than a grain)."""
 import numba
 import numpy as np
 import pytest

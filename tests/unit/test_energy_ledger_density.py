@@ -23,6 +23,7 @@ def test_ledger_density_matches_lps_density_on_a_cracked_plate_with_broken_bonds
 
     out = np.empty(n)
     args = (every, model.bonds, sim.alive, model.tables, model.constants, sim.u, model.energy_coefficient(), out)
-    for lo, hi in [(0, n // 3), (n // 3, n)]:  # in two spans, as two threads would
-        observables.node_energy.dispatcher(lo, hi, *args)
-    assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())
+    for form in (observables.node_energy.serial, observables.node_energy.parallel):
+        out[:] = 0.0
+        form(0, n, *args)
+        assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())

@@ -16,7 +16,7 @@ def row_stretch(lo, hi, nodes, offsets, bonds, st, state, out):
     out[offsets[t]:offsets[t + 1]] in CSR order (REFERENCE §1). The same e as the force kernels'."""
     row_ptr, col, sid = bonds
     ux, uy, alive = state.ux, state.uy, state.alive
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         i = nodes[t]
         a = row_ptr[i]
         o = offsets[t]
@@ -33,7 +33,7 @@ def damage(lo, hi, bonds, st, alive, phi):
     """phi_i = 1 - sum(intact beta V) / sum(beta V) over the whole family (paper eq. 7)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     beta = st.beta
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         tot = 0.0
         ok = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
@@ -70,7 +70,7 @@ def _count_true(lo, hi, mask, words, size, counts):
     """counts[c + 1] = the True entries of chunk c = mask[c size:(c + 1) size], for chunks lo <= c < hi."""
     n = len(mask)
     none = np.empty(0, np.int64)
-    for c in range(lo, hi):
+    for c in nb.prange(lo, hi):
         counts[c + 1] = _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), none, 0)
 
 
@@ -78,7 +78,7 @@ def _count_true(lo, hi, mask, words, size, counts):
 def _fill_true(lo, hi, mask, words, size, offs, out):
     """The indices of chunk c's True entries into out[offs[c]:offs[c + 1]], for chunks lo <= c < hi."""
     n = len(mask)
-    for c in range(lo, hi):
+    for c in nb.prange(lo, hi):
         _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), out, offs[c])
 
 

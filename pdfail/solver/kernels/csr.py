@@ -35,7 +35,7 @@ from ...parallel import CHEAP, span_kernel
 @span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
 def dilatation(lo, hi, nodes, bonds, st, lps, state, theta):
     """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2), for the listed nodes."""
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         i = nodes[t]
         theta[i] = lps.two_f * lps.inv_m[i] * family_dilatation(i, bonds, state.alive, st, state.ux, state.uy)
 
@@ -45,7 +45,7 @@ def inverse_shape_tensor(lo, hi, nodes, bonds, st, alive, rcond_min, kinv, valid
     """K_i^-1 (stored as xx, xy, yy) of K_i = sum omega xi(x)xi beta V over intact bonds (paper eq. 11) for
     the listed nodes; valid = 0 where K is singular or ill-conditioned (eigenvalue ratio < rcond_min).
     K only changes when bonds break, so the solver recomputes it for the nodes that lost a bond."""
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         i = nodes[t]
         kxx, kxy, kyy = family_shape_tensor(i, bonds, alive, st)
         ok, kinv[i, 0], kinv[i, 1], kinv[i, 2] = inverse_shape(kxx, kxy, kyy, rcond_min)
@@ -94,7 +94,7 @@ def dilatation_and_stress(lo, hi, nodes, bonds, st, lps, state, shape, theta, st
     (paper eqs. 10-13; REFERENCE §3) over intact bonds, for the listed nodes: since Y = xi + eta,
     F - I = H K^-1 with H = sum omega eta(x)xi beta V; K^-1 (``shape``) comes from
     :func:`inverse_shape_tensor`. ``stress``: (3, n) sigma_xx, sigma_yy, sigma_xy."""
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         i = nodes[t]
         acc, hxx, hxy, hyx, hyy = _row_dilatation_and_h(i, bonds, st, state)
         theta[i] = lps.two_f * lps.inv_m[i] * acc
@@ -105,7 +105,7 @@ def dilatation_and_stress(lo, hi, nodes, bonds, st, lps, state, shape, theta, st
 def deformation_gradient(lo, hi, bonds, st, state, rcond_min, F, valid):
     """F_i = I + H_i K_i^-1 over intact bonds (paper eq. 10), as (n, 4): Fxx, Fxy, Fyx, Fyy; NaN and
     valid = 0 where K is singular or ill-conditioned."""
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         _, hxx, hxy, hyx, hyy = _row_dilatation_and_h(i, bonds, st, state)
         kxx, kxy, kyy = family_shape_tensor(i, bonds, state.alive, st)
         ok, ixx, ixy, iyy = inverse_shape(kxx, kxy, kyy, rcond_min)
@@ -123,7 +123,7 @@ def force_state_coefficients(lo, hi, theta, lps, p, q):
     c = lps.A - lps.B / 3.0
     B = lps.B
     inv_m = lps.inv_m
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         p[i] = c * theta[i] * inv_m[i]
         q[i] = B * inv_m[i]
 
@@ -161,7 +161,7 @@ def force(lo, hi, nodes, bonds, st, lps, state, f, stretch, extremes):
     (1-element dummies otherwise)."""
     want_stretch = len(stretch) == len(bonds.col)
     want_extremes = extremes.shape[1] == f.shape[1]
-    for t in range(lo, hi):
+    for t in nb.prange(lo, hi):
         i = nodes[t]
         f[0, i], f[1, i], hi, lo = _row_force(i, bonds, st, lps, state, stretch, want_stretch)
         if want_extremes:
@@ -175,7 +175,7 @@ def accumulate_bond_work(lo, hi, bonds, st, lps, state, e_old, t_old, work):
     2011), over intact bonds; e_old and t_old (float32) keep the previous step's e and T."""
     row_ptr, col, sid = bonds
     ux, uy, alive, p, q = state
-    for i in range(lo, hi):
+    for i in nb.prange(lo, hi):
         for k in range(row_ptr[i], row_ptr[i + 1]):
             if alive[k]:
                 s = sid[k]

@@ -22,9 +22,13 @@ import numpy as np
 from ...model.bond_expressions import INLINE, KERNEL, dilatation_term, h_terms, pair_terms, stress_from_h
 from ...parallel import CHEAP, GRAIN, span_kernel
 
-#: Fewest runs (up to RUN_LENGTH = 64 nodes each) and band pairs worth a thread of their own.
+#: Fewest runs (up to RUN_LENGTH = 64 nodes each) worth a thread of their own.
 RUN_GRAIN = GRAIN // 64
-BAND_GRAIN = 2
+#: The two each-pair-once kernels are always numba parallel loops: the loop body numba's parallel lowering
+#: outlines ran about 1.9x faster than the same loop compiled serially, also on one thread (8.5 against 15.8 ms
+#: a step for the bench plate's two force passes, cProfile of `pdfail bench --threads 1`), which pays for its
+#: longer compilation. The other kernels are span kernels (:mod:`pdfail.parallel`).
+PAIR_KERNEL = {**KERNEL, "parallel": True}
 
 
 @nb.njit(**INLINE)
@@ -99,7 +103,7 @@ def dilatation_runs(lo, hi, runs, st, lps, state, shape, theta, stress):
     correspondence stress (paper eqs. 10-13) of every node of every active run; the same sums as
     :func:`pdfail.solver.kernels.csr.dilatation_and_stress`."""
     want_stress = stress.shape[1] == len(theta)
-    for r in range(lo, hi):
+    for r in nb.prange(lo, hi):
         if runs.active[r]:
             _run_dilatation(r, runs, st, lps, state, shape, theta, stress, want_stress)
 
@@ -148,7 +152,7 @@ def force_runs(lo, hi, runs, bonds, st, state, f, stretch, extremes):
     wanted. Same terms as :func:`pdfail.solver.kernels.csr.force`."""
     want_extremes = extremes.shape[1] == f.shape[1]
     row_ptr = bonds.row_ptr
-    for r in range(lo, hi):
+    for r in nb.prange(lo, hi):
         if runs.active[r]:
             _run_forces(r, runs, row_ptr[runs.start[r]], st, state, f, stretch, extremes, want_extremes)
 
@@ -199,12 +203,12 @@ def _run_pair_dilatation(r, runs, st, state, A):
         A[i0 + t] += acc[t]
 
 
-@span_kernel(lambda parity, runs, *_: (len(runs.band_ptr) - parity) // 2, grain=BAND_GRAIN, **KERNEL)
-def dilatation_pairs(lo, hi, parity, runs, st, state, A):
+@nb.njit(**PAIR_KERNEL)
+def dilatation_pairs(parity, runs, st, state, A):
     """Add sum_j omega |xi| e beta V (REFERENCE §2) of every pair to A of both its run nodes, for the bands of
     one parity."""
     band_ptr = runs.band_ptr
-    for bb in range(lo, hi):
+    for bb in nb.prange((len(band_ptr) - parity) // 2):
         b = parity + 2 * bb
         for r in range(band_ptr[b], band_ptr[b + 1]):
             if runs.active[r]:
@@ -214,7 +218,7 @@ def dilatation_pairs(lo, hi, parity, runs, st, state, A):
 @span_kernel(lambda runs, *_: len(runs.start), grain=CHEAP // 64, **KERNEL)
 def finish_dilatation(lo, hi, runs, lps, A, theta):
     """theta_i = (2f/m_i) A_i (REFERENCE §2) on the nodes of the active runs."""
-    for r in range(lo, hi):
+    for r in nb.prange(lo, hi):
         if runs.active[r]:
             i0 = runs.start[r]
             _store_theta(i0, A[i0 : i0 + runs.length[r]], lps, theta)
@@ -301,8 +305,8 @@ def _run_pair_forces(r, runs, st, state, fx, fy, smax, smin, want_extremes):
             smin[i0 + t] = min(smin[i0 + t], lo[t])
 
 
-@span_kernel(lambda parity, runs, *_: (len(runs.band_ptr) - parity) // 2, grain=BAND_GRAIN, **KERNEL)
-def force_pairs(lo, hi, parity, runs, st, state, f, extremes):
+@nb.njit(**PAIR_KERNEL)
+def force_pairs(parity, runs, st, state, f, extremes):
     """Add the pair force (t_ij + t_ji) M_ij beta V (REFERENCE §2) of every pair to node i and its opposite to
     node j (times the runs' uniform surface-correction factor), and fold its stretch into both ends'
     extremes (2, n) when it has a column per node, for the bands of one parity. f (and the extremes) of run
@@ -313,7 +317,7 @@ def force_pairs(lo, hi, parity, runs, st, state, f, extremes):
     smax = extremes[0]
     smin = extremes[1]
     band_ptr = runs.band_ptr
-    for bb in range(lo, hi):
+    for bb in nb.prange((len(band_ptr) - parity) // 2):
         b = parity + 2 * bb
         for r in range(band_ptr[b], band_ptr[b + 1]):
             if runs.active[r]:
