@@ -4,8 +4,7 @@ Python API for notebooks and scripts (docs/api.md): :func:`load_case`, :func:`ru
 :func:`load_result`, :func:`load_study`, :func:`run_study` → the summary as a pandas DataFrame.
 
 Public API for plugin authors: :data:`hookimpl`, :class:`FailureCriterion`, :class:`Fields`,
-:class:`CriterionContext`, :class:`NoParams`, :data:`FIELDS`, :func:`bonds_of`, :func:`source_nodes`,
-:func:`span_kernel` (compiled loops split across threads), the
+:class:`CriterionContext`, :class:`NoParams`, :data:`FIELDS`, :func:`bonds_of`, :func:`source_nodes`, the
 strict parameter types :data:`Finite`, :data:`PositiveFinite`, :data:`NonNegativeFinite`, :data:`PositiveCount`,
 :data:`Flag`, :data:`Vec2` (pdfail.config.types), and the errors :class:`PdfailError`, :class:`ConfigError`,
 :class:`UnknownCriterion`.
@@ -36,7 +35,6 @@ _LAZY = {
     "hookimpl": "pdfail.criteria.hookspecs",
     "bonds_of": "pdfail.model.bond_index",
     "source_nodes": "pdfail.model.bond_index",
-    "span_kernel": "pdfail.parallel",
     "load_case": "pdfail.api.cases",
     "run": "pdfail.api.cases",
     "Result": "pdfail.api.result",
@@ -59,7 +57,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from .criteria.hookspecs import hookimpl
     from .criteria.interface import FIELDS, CriterionContext, FailureCriterion, Fields, NoParams
     from .model.bond_index import bonds_of, source_nodes
-    from .parallel import span_kernel
 
 __all__ = [
     "FIELDS",
@@ -86,7 +83,6 @@ __all__ = [
     "run",
     "run_study",
     "source_nodes",
-    "span_kernel",
 ]
 
 

@@ -19,7 +19,7 @@ import numba as nb
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl, span_kernel
+from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
 from pdfail.model.materials import critical_bond_work
 
 
@@ -32,11 +32,11 @@ class EnergyParams(BaseModel):
     tension_only: Flag = Field(True, description="a bond in compression (stretch <= 0) does not break")
 
 
-@span_kernel(lambda work, *_: len(work), grain=1 << 15)
-def _exceeds(lo, hi, work, stretch, alive, w_c, tension_only, mask):
-    """mask[k] = alive and w >= w_c (and stretch > 0 when tension_only) for bonds lo <= k < hi; returns the count."""
+@nb.njit(parallel=True, cache=True)
+def _exceeds(work, stretch, alive, w_c, tension_only, mask):
+    """mask[k] = alive and w >= w_c (and stretch > 0 when tension_only); returns the count."""
     count = 0
-    for k in nb.prange(lo, hi):
+    for k in nb.prange(len(work)):
         hit = alive[k] != 0 and work[k] >= w_c and (not tension_only or stretch[k] > 0.0)
         mask[k] = hit
         if hit:

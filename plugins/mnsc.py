@@ -26,7 +26,7 @@ import numba as nb
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl, span_kernel
+from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
 
 # node tests / bond rules understood by the kernel
 RULE_MNSC, RULE_TRESCA, RULE_MISES = 0, 1, 2
@@ -55,28 +55,9 @@ def _node_measure(rule, a, b, c, nu_zz):
     return math.sqrt(0.5 * ((s1 - s2) ** 2 + (s2 - s3) ** 2 + (s3 - s1) ** 2))
 
 
-@span_kernel(lambda *args: len(args[5]) - 1)
+@nb.njit(parallel=True, cache=True)
 def two_stage_kernel(
-    lo,
-    hi,
-    rule,
-    mode,
-    thr,
-    thr_c,
-    nu_zz,
-    row_ptr,
-    col,
-    sid,
-    alive,
-    s_xi_x,
-    s_xi_y,
-    s_len,
-    sxx,
-    syy,
-    sxy,
-    valid,
-    cand,
-    mask,
+    rule, mode, thr, thr_c, nu_zz, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, sxx, syy, sxy, valid, cand, mask
 ):
     """Stage 1 (node test) and stage 2 (bond rule) fused in one pass over nodes.
 
@@ -84,8 +65,9 @@ def two_stage_kernel(
     candidates are rewritten (cleared) and rows of this step's candidates filled, so the reused ``mask``
     never keeps a stale True. Returns the number of bonds marked. thr_c <= 0 disables compression.
     """
+    n = len(row_ptr) - 1
     count = 0
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(n):
         a, b, c = sxx[i], syy[i], sxy[i]
         now = False
         if valid[i]:

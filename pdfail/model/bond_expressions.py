@@ -5,12 +5,12 @@ w = omega beta V (times the bond flag and the surface-correction factor where th
 The model's kernels (:mod:`pdfail.model.family_sums`) and the solver's (:mod:`pdfail.solver.kernels`) both
 import from here, so the model never imports the solver.
 
-Kernels are span kernels (:mod:`pdfail.parallel`: a prange loop over items ``lo <= t < hi``, compiled serially
-and, when a run uses more than one thread, in parallel). They take their inputs grouped in named tuples
-(:mod:`pdfail.model.tables`, :mod:`pdfail.solver.kernels.arguments`) and their outputs as plain array
-arguments; tuples are only read,
-helpers are inlined, and written arrays are never packed into tuples (a habit from numba's parallel passes,
-which can drop stores into an array reached through a tuple inside a prange loop: numba issues #5872, #7135).
+Kernels take their inputs grouped in named tuples (:mod:`pdfail.model.tables`,
+:mod:`pdfail.solver.kernels.arguments`) and their outputs as plain array arguments: numba's parallel passes
+can drop stores into an array reached through a tuple inside a prange loop (numba issues #5872, #7135), and
+calling a non-inlined function with tuples of arrays from a prange loop costs contended reference counts.
+So inside prange loops tuples are only read, helpers are inlined, and written arrays are never packed into
+tuples.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ import numba as nb
 #: unstable run still propagates and is caught. The summation order is fixed by the row length, not by the
 #: thread count, so results stay bitwise reproducible.
 FASTMATH = {"reassoc", "contract", "nsz", "arcp"}
-#: Options of every loop kernel (:func:`pdfail.parallel.span_kernel`, or ``parallel=True`` added).
-KERNEL: dict[str, Any] = {"cache": True, "fastmath": FASTMATH, "nogil": True}
+#: Options of every parallel kernel.
+KERNEL: dict[str, Any] = {"parallel": True, "cache": True, "fastmath": FASTMATH, "nogil": True}
 #: Options of the inline helpers.
 INLINE: dict[str, Any] = {"cache": True, "inline": "always", "fastmath": FASTMATH}
 

@@ -17,7 +17,6 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..errors import PdfailError
-from ..parallel import span_kernel
 from .geometry import Segment, Shape
 
 INFLUENCES = ("one", "inverse_length")
@@ -200,21 +199,21 @@ def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
     return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
 
 
-@span_kernel(lambda xs, *_: len(xs))
-def _cut_bonds(lo, hi, xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
-    """alive[k] = 0 on the bonds of nodes lo <= i < hi that cross segment [a, b]; returns how many were alive."""
-    cut = np.zeros(len(xs), np.int64)
+@nb.njit(parallel=True, cache=True)
+def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
+    n = len(xs)
+    cut = np.zeros(n, np.int64)
     lox, hix = min(ax, bx) - reach, max(ax, bx) + reach
     loy, hiy = min(ay, by) - reach, max(ay, by) + reach
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(n):
         if xs[i] < lox or xs[i] > hix or ys[i] < loy or ys[i] > hiy:
             continue
         for k in range(row_ptr[i], row_ptr[i + 1]):
             j = np.int64(col[k])
             ii = np.int64(i)
-            lo_end = min(ii, j)  # same arithmetic for both directions of a pair
-            hi_end = max(ii, j)
-            if segments_intersect(xs[lo_end], ys[lo_end], xs[hi_end], ys[hi_end], ax, ay, bx, by, tol):
+            lo = min(ii, j)  # same arithmetic for both directions of a pair
+            hi = max(ii, j)
+            if segments_intersect(xs[lo], ys[lo], xs[hi], ys[hi], ax, ay, bx, by, tol):
                 if alive[k]:
                     cut[i] += 1
                 alive[k] = 0

@@ -12,16 +12,15 @@ import math
 import numba as nb
 import numpy as np
 
-from ..parallel import span_kernel
 from .bond_expressions import KERNEL, extension, family_dilatation
 
 
-@span_kernel(lambda bonds, alive, st, out_m: len(out_m), **KERNEL)
-def weighted_volume(lo, hi, bonds, alive, st, out_m):
+@nb.njit(**KERNEL)
+def weighted_volume(bonds, alive, st, out_m):
     """m_i = sum_j omega |xi|^2 beta V over intact bonds (REFERENCE §2, discrete sum)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     wv, length = st.wv, st.length
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(out_m)):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             if alive[k]:
@@ -30,12 +29,12 @@ def weighted_volume(lo, hi, bonds, alive, st, out_m):
         out_m[i] = acc
 
 
-@span_kernel(lambda bonds, st, c_micro, rho, out: len(out), **KERNEL)
-def stable_dt_per_node(lo, hi, bonds, st, c_micro, rho, out):
+@nb.njit(**KERNEL)
+def stable_dt_per_node(bonds, st, c_micro, rho, out):
     """Silling & Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi|) over the whole family (REFERENCE §6)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     vol, length = st.vol, st.length
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(out)):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             s = sid[k]
@@ -43,14 +42,14 @@ def stable_dt_per_node(lo, hi, bonds, st, c_micro, rho, out):
         out[i] = math.sqrt(2.0 * rho / acc) if acc > 0.0 else np.inf
 
 
-@span_kernel(lambda *args: len(args[-1]), **KERNEL)
-def strain_energy_density(lo, hi, bonds, alive, st, lps, a_vol, ux, uy, W):
+@nb.njit(**KERNEL)
+def strain_energy_density(bonds, alive, st, lps, a_vol, ux, uy, W):
     """LPS energy density W_i = (a/2) theta_i^2 + (B/(2 m_i)) sum omega beta V (e - theta_i |xi|/3)^2 over
     intact bonds, a = [A + (B/3)(1 - 2f/3)]/(2f), whose derivative in e is the force state of REFERENCE §2;
     theta_i = (2f/m_i) sum omega |xi| e beta V."""
     row_ptr, col, sid = bonds
     inv_m = lps.inv_m
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(W)):
         th = lps.two_f * inv_m[i] * family_dilatation(i, bonds, alive, st, ux, uy)
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):

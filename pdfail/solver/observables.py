@@ -32,7 +32,6 @@ import numba as nb
 import numpy as np
 
 from ..model.bond_expressions import INLINE, extension
-from ..parallel import CHEAP, span_kernel
 
 if TYPE_CHECKING:  # pragma: no cover
     from .simulation import Simulation
@@ -61,12 +60,23 @@ def _w(i, bonds, alive, st, lps, u, a_vol):
     return 0.5 * a_vol * th * th + 0.5 * lps.B * lps.inv_m[i] * dev
 
 
-@span_kernel(lambda nodes, *_: len(nodes))
-def node_energy(lo, hi, nodes, bonds, alive, st, lps, u, a_vol, out):
-    """out[t] = W_i of node i = nodes[t] (:func:`_w`): for the whole body, or for the few end nodes of the bonds
-    broken in a step (which stay on one thread)."""
-    for t in nb.prange(lo, hi):
+@nb.njit(parallel=True, cache=True, nogil=True)
+def node_energy(nodes, bonds, alive, st, lps, u, a_vol, out):
+    """out[t] = W_i of node i = nodes[t] (:func:`_w`), in parallel: for the whole body."""
+    for t in nb.prange(len(nodes)):
         out[t] = _w(nodes[t], bonds, alive, st, lps, u, a_vol)
+
+
+@nb.njit(cache=True, nogil=True)
+def node_energy_serial(nodes, bonds, alive, st, lps, u, a_vol, out):
+    """:func:`node_energy` on one thread: for the few end nodes of the bonds broken in a step, where waking the
+    thread pool twice a step would cost more than the sums (and much more on a busy machine)."""
+    for t in range(len(nodes)):
+        out[t] = _w(nodes[t], bonds, alive, st, lps, u, a_vol)
+
+
+#: Below this many nodes :meth:`EnergyLedger.node_energy` stays on one thread.
+SERIAL_NODES = 4096
 
 
 @nb.njit(cache=True)
@@ -115,13 +125,25 @@ def _damp(i, v, a, free, prev, half_dt):
     return s
 
 
-@span_kernel(lambda v, *_: v.shape[1], grain=CHEAP)
-def _damping(lo, hi, v, a, free, prev, half_dt):
-    """sum over nodes of :func:`_damp`."""
+@nb.njit(parallel=True, cache=True, nogil=True)
+def _damping(v, a, free, prev, half_dt):
+    """sum over nodes of :func:`_damp`, in parallel (large bodies)."""
     acc = 0.0
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(v.shape[1]):
         acc += _damp(i, v, a, free, prev, half_dt)
     return acc
+
+
+@nb.njit(cache=True, nogil=True)
+def _damping_serial(v, a, free, prev, half_dt):
+    """:func:`_damping` on one thread: below PARALLEL_DAMPING nodes waking the pool every step costs more."""
+    acc = 0.0
+    for i in range(v.shape[1]):
+        acc += _damp(i, v, a, free, prev, half_dt)
+    return acc
+
+
+PARALLEL_DAMPING = 50_000
 
 
 class EnergyLedger:
@@ -195,7 +217,8 @@ class EnergyLedger:
         self.reaction_work += wr
         self.load_work += wl
         if sim.damping > 0.0:
-            acc = _damping(sim.v, sim.a, self._free, self._v_half, 0.5 * sim.dt)
+            kernel = _damping if sim.v.shape[1] >= PARALLEL_DAMPING else _damping_serial
+            acc = kernel(sim.v, sim.a, self._free, self._v_half, 0.5 * sim.dt)
             self.damping_loss += 0.5 * sim.damping * sim.model.material.rho * self.volume * sim.dt * acc
 
     def before_break(self, sim: Simulation, ends: np.ndarray) -> np.ndarray:
@@ -210,7 +233,8 @@ class EnergyLedger:
         """W_i (J/m^3) of ``nodes`` at the current displacement and bonds."""
         m = sim.model
         out = np.empty(len(nodes))
-        node_energy(
+        kernel = node_energy_serial if len(nodes) < SERIAL_NODES else node_energy
+        kernel(
             np.asarray(nodes, np.int64), m.bonds, sim.alive, m.tables, m.constants, sim.u, m.energy_coefficient(), out
         )
         return out

@@ -39,7 +39,6 @@ import numpy as np
 
 from ..errors import UnstableError
 from ..model.lps import Model
-from ..parallel import CHEAP, span_kernel
 from .simulation import Simulation
 
 #: nodes per reduction chunk (fixed, so sums do not depend on the thread count)
@@ -159,11 +158,11 @@ def fictitious_density(model: Model, alive: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- the iteration
-@span_kernel(lambda *args: args[-1].shape[0], grain=CHEAP // CHUNK)
-def _measure(lo, hi, f, bx, by, f_old, v, u, lam, free, part):
+@nb.njit(parallel=True, cache=True)
+def _measure(f, bx, by, f_old, v, u, lam, free, part):
     """Per chunk: Σ u ¹K u, Σ u², Σ F² over the free DOFs, Σ F_ext² (body forces free, reactions prescribed)."""
     n = f.shape[1]
-    for c in nb.prange(lo, hi):
+    for c in nb.prange(part.shape[0]):
         num = den = res = ext = 0.0
         for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
             for d in range(2):
@@ -183,10 +182,10 @@ def _measure(lo, hi, f, bx, by, f_old, v, u, lam, free, part):
         part[c, 3] = ext
 
 
-@span_kernel(lambda f, *_: f.shape[1], grain=CHEAP)
-def _advance(lo, hi, f, bx, by, f_old, v, u, lam, free, c, first):
+@nb.njit(parallel=True, cache=True)
+def _advance(f, bx, by, f_old, v, u, lam, free, c, first):
     """Central-difference update of the free DOFs (module doc); stores F^n for the next stiffness estimate."""
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(f.shape[1]):
         for d in range(2):
             F = f[d, i] + (bx[i] if d == 0 else by[i])
             if free[d, i]:

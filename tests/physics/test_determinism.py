@@ -1,11 +1,9 @@
-"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels), with every loop in
-its parallel form on 2 threads (pdfail.parallel.grain_scale = 0: this plate is smaller than a grain)."""
+"""Same input -> bitwise the same result, whatever the thread count (gather-only kernels)."""
 import numba
 import numpy as np
 import pytest
 from pdfail_plugins.critical_stretch import CriticalStretch
 
-from pdfail import parallel
 from pdfail.model.geometry import Segment
 from pdfail.solver.loading import Constraint, Loading
 from pdfail.solver.simulation import Simulation
@@ -34,8 +32,7 @@ def test_two_runs_are_bitwise_equal():
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 threads")
-def test_thread_count_does_not_change_the_result(monkeypatch):
-    monkeypatch.setattr(parallel, "grain_scale", 0.0)
+def test_thread_count_does_not_change_the_result():
     u1, a1, _ = run_once(1)
     u2, a2, _ = run_once(2)
     assert np.array_equal(u1, u2) and np.array_equal(a1, a2)

@@ -3,7 +3,7 @@ import numpy as np
 
 from pdfail.model.geometry import Segment
 from pdfail.model.lps import strain_energy_density
-from pdfail.solver.observables import EnergyLedger
+from pdfail.solver.observables import SERIAL_NODES, EnergyLedger
 from tests.helpers import plate, simulation
 
 
@@ -18,12 +18,11 @@ def test_ledger_density_matches_lps_density_on_a_cracked_plate_with_broken_bonds
     ledger = EnergyLedger(sim)
     expected = strain_energy_density(model, sim.u[0], sim.u[1], sim.alive)
     every = np.arange(n, dtype=np.int64)
+    assert n < SERIAL_NODES  # the serial kernel here, the parallel one below
     assert np.allclose(ledger.node_energy(sim, every), expected, rtol=1e-9, atol=1e-12 * expected.max())
     from pdfail.solver import observables
 
     out = np.empty(n)
-    args = (every, model.bonds, sim.alive, model.tables, model.constants, sim.u, model.energy_coefficient(), out)
-    for form in (observables.node_energy.serial, observables.node_energy.parallel):
-        out[:] = 0.0
-        form(0, n, *args)
-        assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())
+    observables.node_energy(every, model.bonds, sim.alive, model.tables, model.constants, sim.u,
+                            model.energy_coefficient(), out)
+    assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())

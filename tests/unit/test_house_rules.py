@@ -10,7 +10,7 @@ MODULE_LINES, FUNCTION_LINES, KERNEL_LINES = 400, 60, 80
 
 
 def _is_kernel(fn: ast.FunctionDef) -> bool:
-    return any("jit" in ast.unparse(d) or "span_kernel" in ast.unparse(d) for d in fn.decorator_list)
+    return any("jit" in ast.unparse(d) for d in fn.decorator_list)
 
 
 def test_the_scan_sees_the_package():

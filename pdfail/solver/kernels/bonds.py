@@ -7,16 +7,15 @@ import numba as nb
 import numpy as np
 
 from ...model.bond_expressions import KERNEL, deformed_bond
-from ...parallel import span_kernel
 
 
-@span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
-def row_stretch(lo, hi, nodes, offsets, bonds, st, state, out):
+@nb.njit(**KERNEL)
+def row_stretch(nodes, offsets, bonds, st, state, out):
     """Float64 stretch e/|xi| (0 for broken bonds) of the CSR rows of ``nodes``, concatenated: row t occupies
     out[offsets[t]:offsets[t + 1]] in CSR order (REFERENCE §1). The same e as the force kernels'."""
     row_ptr, col, sid = bonds
     ux, uy, alive = state.ux, state.uy, state.alive
-    for t in nb.prange(lo, hi):
+    for t in nb.prange(len(nodes)):
         i = nodes[t]
         a = row_ptr[i]
         o = offsets[t]
@@ -28,12 +27,12 @@ def row_stretch(lo, hi, nodes, offsets, bonds, st, state, out):
             out[o + k - a] = alive[k] * (e / L)
 
 
-@span_kernel(lambda bonds, st, alive, phi: len(phi), **KERNEL)
-def damage(lo, hi, bonds, st, alive, phi):
+@nb.njit(**KERNEL)
+def damage(bonds, st, alive, phi):
     """phi_i = 1 - sum(intact beta V) / sum(beta V) over the whole family (paper eq. 7)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     beta = st.beta
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(phi)):
         tot = 0.0
         ok = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
@@ -65,36 +64,21 @@ def _chunk_true(mask, words, lo, hi, out, t):
     return t
 
 
-@span_kernel(lambda mask, words, size, counts: len(counts) - 1, grain=1)
-def _count_true(lo, hi, mask, words, size, counts):
-    """counts[c + 1] = the True entries of chunk c = mask[c size:(c + 1) size], for chunks lo <= c < hi."""
-    n = len(mask)
-    none = np.empty(0, np.int64)
-    for c in nb.prange(lo, hi):
-        counts[c + 1] = _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), none, 0)
-
-
-@span_kernel(lambda mask, words, size, offs, out: len(offs) - 1, grain=1)
-def _fill_true(lo, hi, mask, words, size, offs, out):
-    """The indices of chunk c's True entries into out[offs[c]:offs[c + 1]], for chunks lo <= c < hi."""
-    n = len(mask)
-    for c in nb.prange(lo, hi):
-        _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), out, offs[c])
-
-
-def true_indices(mask: np.ndarray, chunks: int) -> np.ndarray:
-    """np.flatnonzero(mask) (uint8 or bool) in two passes over ``chunks`` blocks (count, then fill in order),
-    the blocks split across threads; the mask is read 8 bytes at a time, so a sparse mask costs a fraction of
-    a byte-wise scan."""
-    mask = mask.view(np.uint8)
+@nb.njit(parallel=True, cache=True)
+def true_indices(mask, chunks):
+    """np.flatnonzero(mask) in two parallel passes over ``chunks`` blocks (count, then fill in order); the
+    mask is read 8 bytes at a time, so a sparse mask costs a fraction of a byte-wise scan."""
     n = len(mask)
     words = mask[: n - n % 8].view(np.uint64)
     size = ((n + chunks - 1) // chunks + 7) // 8 * 8
     counts = np.zeros(chunks + 1, np.int64)
-    _count_true(mask, words, size, counts)
+    none = np.empty(0, np.int64)
+    for c in nb.prange(chunks):
+        counts[c + 1] = _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), none, 0)
     offs = np.cumsum(counts)
     out = np.empty(offs[-1], np.int64)
-    _fill_true(mask, words, size, offs, out)
+    for c in nb.prange(chunks):
+        _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), out, offs[c])
     return out
 
 

@@ -29,23 +29,22 @@ from ...model.bond_expressions import (
     pair_terms,
     stress_from_h,
 )
-from ...parallel import CHEAP, span_kernel
 
 
-@span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
-def dilatation(lo, hi, nodes, bonds, st, lps, state, theta):
+@nb.njit(**KERNEL)
+def dilatation(nodes, bonds, st, lps, state, theta):
     """theta_i = (2f/m_i) sum_j omega |xi| e beta V over intact bonds (REFERENCE §2), for the listed nodes."""
-    for t in nb.prange(lo, hi):
+    for t in nb.prange(len(nodes)):
         i = nodes[t]
         theta[i] = lps.two_f * lps.inv_m[i] * family_dilatation(i, bonds, state.alive, st, state.ux, state.uy)
 
 
-@span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
-def inverse_shape_tensor(lo, hi, nodes, bonds, st, alive, rcond_min, kinv, valid):
+@nb.njit(**KERNEL)
+def inverse_shape_tensor(nodes, bonds, st, alive, rcond_min, kinv, valid):
     """K_i^-1 (stored as xx, xy, yy) of K_i = sum omega xi(x)xi beta V over intact bonds (paper eq. 11) for
     the listed nodes; valid = 0 where K is singular or ill-conditioned (eigenvalue ratio < rcond_min).
     K only changes when bonds break, so the solver recomputes it for the nodes that lost a bond."""
-    for t in nb.prange(lo, hi):
+    for t in nb.prange(len(nodes)):
         i = nodes[t]
         kxx, kxy, kyy = family_shape_tensor(i, bonds, alive, st)
         ok, kinv[i, 0], kinv[i, 1], kinv[i, 2] = inverse_shape(kxx, kxy, kyy, rcond_min)
@@ -88,24 +87,24 @@ def _row_dilatation_and_h(i, bonds, st, state):
     return acc, hxx, hxy, hyx, hyy
 
 
-@span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
-def dilatation_and_stress(lo, hi, nodes, bonds, st, lps, state, shape, theta, stress):
+@nb.njit(**KERNEL)
+def dilatation_and_stress(nodes, bonds, st, lps, state, shape, theta, stress):
     """theta_i fused with the correspondence deformation gradient and the small-strain Hooke stress
     (paper eqs. 10-13; REFERENCE §3) over intact bonds, for the listed nodes: since Y = xi + eta,
     F - I = H K^-1 with H = sum omega eta(x)xi beta V; K^-1 (``shape``) comes from
     :func:`inverse_shape_tensor`. ``stress``: (3, n) sigma_xx, sigma_yy, sigma_xy."""
-    for t in nb.prange(lo, hi):
+    for t in nb.prange(len(nodes)):
         i = nodes[t]
         acc, hxx, hxy, hyx, hyy = _row_dilatation_and_h(i, bonds, st, state)
         theta[i] = lps.two_f * lps.inv_m[i] * acc
         stress[0, i], stress[1, i], stress[2, i] = stress_from_h(hxx, hxy, hyx, hyy, shape.kinv, i, shape.valid, lps)
 
 
-@span_kernel(lambda bonds, st, state, rcond_min, F, valid: F.shape[0], **KERNEL)
-def deformation_gradient(lo, hi, bonds, st, state, rcond_min, F, valid):
+@nb.njit(**KERNEL)
+def deformation_gradient(bonds, st, state, rcond_min, F, valid):
     """F_i = I + H_i K_i^-1 over intact bonds (paper eq. 10), as (n, 4): Fxx, Fxy, Fyx, Fyy; NaN and
     valid = 0 where K is singular or ill-conditioned."""
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(F.shape[0]):
         _, hxx, hxy, hyx, hyy = _row_dilatation_and_h(i, bonds, st, state)
         kxx, kxy, kyy = family_shape_tensor(i, bonds, state.alive, st)
         ok, ixx, ixy, iyy = inverse_shape(kxx, kxy, kyy, rcond_min)
@@ -117,13 +116,13 @@ def deformation_gradient(lo, hi, bonds, st, state, rcond_min, F, valid):
             F[i, 0] = F[i, 1] = F[i, 2] = F[i, 3] = np.nan
 
 
-@span_kernel(lambda theta, *_: len(theta), grain=CHEAP, **KERNEL)
-def force_state_coefficients(lo, hi, theta, lps, p, q):
+@nb.njit(**KERNEL)
+def force_state_coefficients(theta, lps, p, q):
     """Split t_ij/omega = p_i |xi| + q_i e with p_i = (A - B/3) theta_i / m_i, q_i = B / m_i (REFERENCE §2)."""
     c = lps.A - lps.B / 3.0
     B = lps.B
     inv_m = lps.inv_m
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(theta)):
         p[i] = c * theta[i] * inv_m[i]
         q[i] = B * inv_m[i]
 
@@ -153,15 +152,15 @@ def _row_force(i, bonds, st, lps, state, stretch, want_stretch):
     return ax, ay, hi, lo
 
 
-@span_kernel(lambda nodes, *_: len(nodes), **KERNEL)
-def force(lo, hi, nodes, bonds, st, lps, state, f, stretch, extremes):
+@nb.njit(**KERNEL)
+def force(nodes, bonds, st, lps, state, f, stretch, extremes):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V over intact bonds (REFERENCE §2) into f (2, n) for the listed
     nodes; the bond stretch e/|xi| (0 for broken bonds) into ``stretch`` when it has a slot per bond, and the
     largest and smallest stretch of each node (and 0) into ``extremes`` (2, n) when it has a column per node
     (1-element dummies otherwise)."""
     want_stretch = len(stretch) == len(bonds.col)
     want_extremes = extremes.shape[1] == f.shape[1]
-    for t in nb.prange(lo, hi):
+    for t in nb.prange(len(nodes)):
         i = nodes[t]
         f[0, i], f[1, i], hi, lo = _row_force(i, bonds, st, lps, state, stretch, want_stretch)
         if want_extremes:
@@ -169,13 +168,13 @@ def force(lo, hi, nodes, bonds, st, lps, state, f, stretch, extremes):
             extremes[1, i] = lo
 
 
-@span_kernel(lambda bonds, *_: len(bonds.row_ptr) - 1, **KERNEL)
-def accumulate_bond_work(lo, hi, bonds, st, lps, state, e_old, t_old, work):
+@nb.njit(**KERNEL)
+def accumulate_bond_work(bonds, st, lps, state, e_old, t_old, work):
     """w_ij += (T_old + T)/2 (e - e_old), T = t_ij + t_ji: the work of the pair force per V_i V_j (Foster et al.
     2011), over intact bonds; e_old and t_old (float32) keep the previous step's e and T."""
     row_ptr, col, sid = bonds
     ux, uy, alive, p, q = state
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(len(p)):
         for k in range(row_ptr[i], row_ptr[i + 1]):
             if alive[k]:
                 s = sid[k]

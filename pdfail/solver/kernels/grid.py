@@ -20,15 +20,6 @@ import numba as nb
 import numpy as np
 
 from ...model.bond_expressions import INLINE, KERNEL, dilatation_term, h_terms, pair_terms, stress_from_h
-from ...parallel import CHEAP, GRAIN, span_kernel
-
-#: Fewest runs (up to RUN_LENGTH = 64 nodes each) worth a thread of their own.
-RUN_GRAIN = GRAIN // 64
-#: The two each-pair-once kernels are always numba parallel loops: the loop body numba's parallel lowering
-#: outlines ran about 1.9x faster than the same loop compiled serially, also on one thread (8.5 against 15.8 ms
-#: a step for the bench plate's two force passes, cProfile of `pdfail bench --threads 1`), which pays for its
-#: longer compilation. The other kernels are span kernels (:mod:`pdfail.parallel`).
-PAIR_KERNEL = {**KERNEL, "parallel": True}
 
 
 @nb.njit(**INLINE)
@@ -97,13 +88,13 @@ def _run_dilatation(r, runs, st, lps, state, shape, theta, stress, want_stress):
     _store_theta(i0, acc, lps, theta)
 
 
-@span_kernel(lambda runs, *_: len(runs.start), grain=RUN_GRAIN, **KERNEL)
-def dilatation_runs(lo, hi, runs, st, lps, state, shape, theta, stress):
+@nb.njit(**KERNEL)
+def dilatation_runs(runs, st, lps, state, shape, theta, stress):
     """theta_i (REFERENCE §2) and, when ``stress`` (3, n) has a column per node (not a dummy), the
     correspondence stress (paper eqs. 10-13) of every node of every active run; the same sums as
     :func:`pdfail.solver.kernels.csr.dilatation_and_stress`."""
     want_stress = stress.shape[1] == len(theta)
-    for r in nb.prange(lo, hi):
+    for r in nb.prange(len(runs.start)):
         if runs.active[r]:
             _run_dilatation(r, runs, st, lps, state, shape, theta, stress, want_stress)
 
@@ -143,8 +134,8 @@ def _run_forces(r, runs, k0, st, state, f, stretch, extremes, want_extremes):
             rows[t * S + c] = buf[c, t]
 
 
-@span_kernel(lambda runs, *_: len(runs.start), grain=RUN_GRAIN, **KERNEL)
-def force_runs(lo, hi, runs, bonds, st, state, f, stretch, extremes):
+@nb.njit(**KERNEL)
+def force_runs(runs, bonds, st, state, f, stretch, extremes):
     """L_i = sum_j (t_ij + t_ji) M_ij beta V (REFERENCE §2) into f (2, n) for the nodes of every active run,
     times the run's uniform surface-correction factor, with the bond stretch e/|xi| into each node's CSR row
     of ``stretch`` (which must have a slot per bond) and, when ``extremes`` (2, n) has a column per node, each
@@ -152,7 +143,7 @@ def force_runs(lo, hi, runs, bonds, st, state, f, stretch, extremes):
     wanted. Same terms as :func:`pdfail.solver.kernels.csr.force`."""
     want_extremes = extremes.shape[1] == f.shape[1]
     row_ptr = bonds.row_ptr
-    for r in nb.prange(lo, hi):
+    for r in nb.prange(len(runs.start)):
         if runs.active[r]:
             _run_forces(r, runs, row_ptr[runs.start[r]], st, state, f, stretch, extremes, want_extremes)
 
@@ -203,7 +194,7 @@ def _run_pair_dilatation(r, runs, st, state, A):
         A[i0 + t] += acc[t]
 
 
-@nb.njit(**PAIR_KERNEL)
+@nb.njit(**KERNEL)
 def dilatation_pairs(parity, runs, st, state, A):
     """Add sum_j omega |xi| e beta V (REFERENCE §2) of every pair to A of both its run nodes, for the bands of
     one parity."""
@@ -215,10 +206,10 @@ def dilatation_pairs(parity, runs, st, state, A):
                 _run_pair_dilatation(r, runs, st, state, A)
 
 
-@span_kernel(lambda runs, *_: len(runs.start), grain=CHEAP // 64, **KERNEL)
-def finish_dilatation(lo, hi, runs, lps, A, theta):
+@nb.njit(**KERNEL)
+def finish_dilatation(runs, lps, A, theta):
     """theta_i = (2f/m_i) A_i (REFERENCE §2) on the nodes of the active runs."""
-    for r in nb.prange(lo, hi):
+    for r in nb.prange(len(runs.start)):
         if runs.active[r]:
             i0 = runs.start[r]
             _store_theta(i0, A[i0 : i0 + runs.length[r]], lps, theta)
@@ -305,7 +296,7 @@ def _run_pair_forces(r, runs, st, state, fx, fy, smax, smin, want_extremes):
             smin[i0 + t] = min(smin[i0 + t], lo[t])
 
 
-@nb.njit(**PAIR_KERNEL)
+@nb.njit(**KERNEL)
 def force_pairs(parity, runs, st, state, f, extremes):
     """Add the pair force (t_ij + t_ji) M_ij beta V (REFERENCE §2) of every pair to node i and its opposite to
     node j (times the runs' uniform surface-correction factor), and fold its stretch into both ends'

@@ -7,25 +7,24 @@ from __future__ import annotations
 import numba as nb
 
 from ...model.bond_expressions import KERNEL
-from ...parallel import CHEAP, span_kernel
 
 
-@span_kernel(lambda u, *_: u.shape[1], grain=CHEAP, **KERNEL)
-def verlet_drift(lo, hi, u, v, a, dt):
+@nb.njit(**KERNEL)
+def verlet_drift(u, v, a, dt):
     """First half of velocity-Verlet (paper eq. 9): v += dt/2 a; u += dt v."""
     h = 0.5 * dt
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(u.shape[1]):
         v[0, i] += h * a[0, i]
         v[1, i] += h * a[1, i]
         u[0, i] += dt * v[0, i]
         u[1, i] += dt * v[1, i]
 
 
-@span_kernel(lambda v, *_: v.shape[1], grain=CHEAP, **KERNEL)
-def verlet_kick(lo, hi, v, a, f, bx, by, inv_rho, damping, dt):
+@nb.njit(**KERNEL)
+def verlet_kick(v, a, f, bx, by, inv_rho, damping, dt):
     """a = (L + b)/rho - c v (c: mass-proportional damping, explicit in the half-step v); v += dt/2 a."""
     h = 0.5 * dt
-    for i in nb.prange(lo, hi):
+    for i in nb.prange(v.shape[1]):
         a[0, i] = (f[0, i] + bx[i]) * inv_rho - damping * v[0, i]
         a[1, i] = (f[1, i] + by[i]) * inv_rho - damping * v[1, i]
         v[0, i] += h * a[0, i]
