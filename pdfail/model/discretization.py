@@ -199,13 +199,13 @@ def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
     return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(cache=True)  # set-up, serial: a parallel loop compiled three times as long (docs/performance.md)
 def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
     n = len(xs)
     cut = np.zeros(n, np.int64)
     lox, hix = min(ax, bx) - reach, max(ax, bx) + reach
     loy, hiy = min(ay, by) - reach, max(ay, by) + reach
-    for i in nb.prange(n):
+    for i in range(n):
         if xs[i] < lox or xs[i] > hix or ys[i] < loy or ys[i] > hiy:
             continue
         for k in range(row_ptr[i], row_ptr[i + 1]):

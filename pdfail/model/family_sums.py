@@ -12,15 +12,15 @@ import math
 import numba as nb
 import numpy as np
 
-from .bond_expressions import KERNEL, extension, family_dilatation
+from .bond_expressions import KERNEL, SETUP, extension, family_dilatation
 
 
-@nb.njit(**KERNEL)
+@nb.njit(**SETUP)
 def weighted_volume(bonds, alive, st, out_m):
     """m_i = sum_j omega |xi|^2 beta V over intact bonds (REFERENCE §2, discrete sum)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     wv, length = st.wv, st.length
-    for i in nb.prange(len(out_m)):
+    for i in range(len(out_m)):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             if alive[k]:
@@ -29,12 +29,12 @@ def weighted_volume(bonds, alive, st, out_m):
         out_m[i] = acc
 
 
-@nb.njit(**KERNEL)
+@nb.njit(**SETUP)
 def stable_dt_per_node(bonds, st, c_micro, rho, out):
     """Silling & Askari (2005): dt_i = sqrt(2 rho / sum_j V_j c / |xi|) over the whole family (REFERENCE §6)."""
     row_ptr, sid = bonds.row_ptr, bonds.sid
     vol, length = st.vol, st.length
-    for i in nb.prange(len(out)):
+    for i in range(len(out)):
         acc = 0.0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             s = sid[k]

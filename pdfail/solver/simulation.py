@@ -234,7 +234,7 @@ class Simulation:
         """Break the proposed bonds (a mask checked by :func:`pdfail.criteria.containment.check_mask`)."""
         if mask is None:
             return
-        ks = bond_kernels.true_indices(mask, 64)
+        ks = np.flatnonzero(mask)  # as fast as a parallel compiled compaction, with nothing to compile
         if not len(ks):
             return
         d = self.model.disc

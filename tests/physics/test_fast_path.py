@@ -11,7 +11,6 @@ from pdfail_plugins.mnsc import MNSC
 
 from pdfail.model.geometry import Circle, Difference, Rectangle, Segment
 from pdfail.solver.fast_path import _update_open
-from pdfail.solver.kernels import bonds as kernels
 from pdfail.solver.loading import Constraint, Loading
 from pdfail.solver.simulation import Simulation
 from tests.helpers import plate
@@ -140,13 +139,6 @@ def test_set_alive_rebuilds_the_partition():
     alive[model.disc.row_ptr[i]:model.disc.row_ptr[i + 1]] = 0
     sim.set_alive(alive)
     assert i in sim.runs.slow and sim.runs.fast_nodes < before
-
-
-@pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 63, 64, 65, 1001, 100_003])
-@pytest.mark.parametrize("density", [0.0, 1e-3, 0.3, 1.0])
-def test_true_indices_is_flatnonzero(n, density):
-    mask = np.random.default_rng(n).random(n) < density
-    assert np.array_equal(kernels.true_indices(mask, 64), np.flatnonzero(mask))
 
 
 def test_fast_path_with_surface_correction_matches_csr_kernels():

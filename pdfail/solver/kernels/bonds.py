@@ -4,7 +4,6 @@ breaking them in pairs, damage, and the stretch of chosen rows on demand."""
 from __future__ import annotations
 
 import numba as nb
-import numpy as np
 
 from ...model.bond_expressions import KERNEL, deformed_bond
 
@@ -41,45 +40,6 @@ def damage(bonds, st, alive, phi):
             if alive[k]:
                 ok += b
         phi[i] = 1.0 - ok / tot if tot > 0.0 else 0.0
-
-
-@nb.njit(cache=True, inline="always")
-def _chunk_true(mask, words, lo, hi, out, t):
-    """Visit the True entries of mask[lo:hi] (lo, hi multiples of 8 except at the end) in order, skipping
-    all-False 8-byte words; writes their indices to ``out`` from position t (when out is not empty).
-    Returns the position after the last one."""
-    w0, w1 = lo // 8, hi // 8
-    for w in range(w0, w1):
-        if words[w] != 0:
-            for k in range(8 * w, 8 * w + 8):
-                if mask[k]:
-                    if len(out):
-                        out[t] = k
-                    t += 1
-    for k in range(max(lo, 8 * w1), hi):
-        if mask[k]:
-            if len(out):
-                out[t] = k
-            t += 1
-    return t
-
-
-@nb.njit(parallel=True, cache=True)
-def true_indices(mask, chunks):
-    """np.flatnonzero(mask) in two parallel passes over ``chunks`` blocks (count, then fill in order); the
-    mask is read 8 bytes at a time, so a sparse mask costs a fraction of a byte-wise scan."""
-    n = len(mask)
-    words = mask[: n - n % 8].view(np.uint64)
-    size = ((n + chunks - 1) // chunks + 7) // 8 * 8
-    counts = np.zeros(chunks + 1, np.int64)
-    none = np.empty(0, np.int64)
-    for c in nb.prange(chunks):
-        counts[c + 1] = _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), none, 0)
-    offs = np.cumsum(counts)
-    out = np.empty(offs[-1], np.int64)
-    for c in nb.prange(chunks):
-        _chunk_true(mask, words, min(n, c * size), min(n, (c + 1) * size), out, offs[c])
-    return out
 
 
 @nb.njit(cache=True, inline="always")
