@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import tempfile
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -21,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import PdfailError, WorkerLost
-from .supervision import held_runs, lost_runs, spawn_environment, stop_processes, tracked, worker_init
+from .supervision import held_runs, lost_runs, new_marker_dir, spawn_environment, stop_processes, tracked, worker_init
 
 SCHEDULER_TIMEOUT_S = 5.0
 
@@ -171,7 +170,7 @@ class LocalExecutor:
     def start(self, tasks: int) -> None:
         p = plan(available_cores(), self.requested, tasks, self.requested_threads, env_threads(), _free(tasks))
         self.workers, self.threads, self.why = p.workers, p.threads, p.why
-        self.markers = tempfile.mkdtemp(prefix="pdfail-workers-")
+        self.markers = new_marker_dir()
         self._new_pool()
 
     def submit(self, fn, *args, key: str) -> Future:

@@ -7,7 +7,8 @@ Worker side (:func:`worker_init`, :func:`tracked`):
   thread that exits the worker when its parent pid changes (other systems, or a parent that died before prctl);
 - Ctrl-C is the parent's to handle (workers ignore SIGINT);
 - while a worker runs a task it keeps a marker file ``<marker dir>/<pid>`` holding the task's key, so the parent
-  knows which run a dead worker held.
+  knows which run a dead worker held; the marker folder carries the parent's pid, and a study removes the
+  folders of parents that died without removing theirs (:func:`new_marker_dir`).
 
 Parent side: :func:`spawn_environment` starts workers with ``PYTHONSAFEPATH=1``, so the ``python -c`` that
 multiprocessing's spawn runs does not put the current folder first on ``sys.path`` (a ``threading.py`` or
@@ -20,8 +21,10 @@ from __future__ import annotations
 
 import ctypes
 import os
+import shutil
 import signal
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -97,6 +100,38 @@ def spawn_environment(**extra: str) -> Iterator[None]:
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+
+
+MARKER_PREFIX = "pdfail-workers-"
+
+
+def new_marker_dir() -> str:
+    """A fresh marker folder ``<tmp>/pdfail-workers-<parent pid>-<random>``, after removing the folders of parents
+    that are gone (:func:`sweep_marker_dirs`): a parent killed with SIGKILL cannot remove its own."""
+    sweep_marker_dirs()
+    return tempfile.mkdtemp(prefix=f"{MARKER_PREFIX}{os.getpid()}-")
+
+
+def sweep_marker_dirs(tmp: str | Path | None = None) -> list[Path]:
+    """Remove the marker folders in ``tmp`` (default: the temporary folder) whose parent process no longer exists;
+    returns them. A folder of another user's live process, or of a pid that is in use again, is left alone."""
+    removed = []
+    for d in Path(tmp or tempfile.gettempdir()).glob(f"{MARKER_PREFIX}*-*"):
+        pid = d.name[len(MARKER_PREFIX) :].split("-", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(d, ignore_errors=True)
+            removed.append(d)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 def held_runs(marker_dir: str | Path) -> dict[int, str]:

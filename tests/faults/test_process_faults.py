@@ -6,15 +6,18 @@ from __future__ import annotations
 import json
 import os
 import signal
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import psutil
 import pytest
 
-from pdfail.study.supervision import lost_runs
+from pdfail.study.supervision import MARKER_PREFIX, lost_runs, sweep_marker_dirs
 
 from .procs import alive, running_manifests, start, status, wait_for, workers, write_study
 
@@ -92,6 +95,8 @@ def test_a_stopped_study_leaves_no_process(tmp_path, sig):
         proc.kill()
     assert sorted(p.name for p in cwd.iterdir()) == ["pickle.py", "threading.py"]  # no worker imported them
     if sig == signal.SIGKILL:
+        [left] = Path(tempfile.gettempdir()).glob(f"pdfail-workers-{proc.pid}-*")  # the killed parent cannot...
+        assert left in sweep_marker_dirs() and not left.exists()  # ...so the next study removes it
         return
     assert second.returncode == 2  # a second writer is refused while the study runs
     [line] = err2.strip().splitlines()
@@ -142,3 +147,15 @@ def test_the_hostile_folder_is_imported_without_the_fix(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "PYTHONSAFEPATH"}
     subprocess.run([sys.executable, str(tmp_path / "spawn_one.py")], cwd=cwd, env=env, timeout=60, check=True)
     assert any(p.name.startswith("imported-threading-") for p in cwd.iterdir())
+
+
+def test_marker_folders_of_dead_parents_are_swept_and_live_ones_kept(tmp_path):
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    dead = tmp_path / f"{MARKER_PREFIX}{int(gone.stdout)}-abc"
+    live = tmp_path / f"{MARKER_PREFIX}{os.getpid()}-def"
+    other = tmp_path / f"{MARKER_PREFIX}oldstyle"
+    for d in (dead, live, other):
+        d.mkdir()
+    (dead / "123").write_text("a-run")
+    assert sweep_marker_dirs(tmp_path) == [dead]
+    assert not dead.exists() and live.exists() and other.exists()
