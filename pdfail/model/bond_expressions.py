@@ -26,7 +26,7 @@ import numba as nb
 FASTMATH = {"reassoc", "contract", "nsz", "arcp"}
 #: Options of every parallel kernel.
 KERNEL: dict[str, Any] = {"parallel": True, "cache": True, "fastmath": FASTMATH, "nogil": True}
-#: Options of the set-up kernels, which run once per model: serial, since a parallel kernel compiled about three
+#: Options of the set-up kernels, which run once per model: serial, since a parallel kernel compiled two to three
 #: times as long as the same loop serially (docs/performance.md, Cold start) and the loop takes milliseconds.
 SETUP: dict[str, Any] = {"cache": True, "fastmath": FASTMATH, "nogil": True}
 #: Options of the inline helpers.

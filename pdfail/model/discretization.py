@@ -199,7 +199,7 @@ def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
     return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
 
 
-@nb.njit(cache=True)  # set-up, serial: a parallel loop compiled three times as long (docs/performance.md)
+@nb.njit(cache=True)  # set-up, serial: a parallel loop compiled 2.6 times as long (docs/performance.md)
 def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
     n = len(xs)
     cut = np.zeros(n, np.int64)
