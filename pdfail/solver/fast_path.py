@@ -248,14 +248,15 @@ class Runs:
         return self.model.disc.n_nodes - len(self.slow)
 
     def bonds_changed(self, nodes: np.ndarray) -> None:
-        """Nodes that lost a bond leave the fast path, with the rest of their run."""
-        r = self.node_run[nodes]
-        r = np.unique(r[r >= 0])
-        r = r[self.active[r] == 1]
-        if not len(r):
+        """Nodes that lost a bond leave the fast path; each of their runs keeps its longest stretch of nodes that
+        did not (any stretch of a run is a run of the same pattern), and the rest of it leaves too."""
+        nodes = np.unique(nodes)
+        runs = self.node_run[nodes]
+        nodes, runs = nodes[runs >= 0], runs[runs >= 0]
+        nodes, runs = nodes[self.active[runs] == 1], runs[self.active[runs] == 1]
+        if not len(runs):
             return
-        self.active[r] = 0
-        moved = np.concatenate([np.arange(self.start[k], self.start[k] + self.length[k]) for k in r])
+        moved = np.concatenate([self._shrink(int(r), nodes[runs == r]) for r in np.unique(runs)])
         self.slow = np.sort(np.concatenate([self.slow, moved]))
         self.h[moved] = 0.0
         d = self.model.disc  # runs that have a moved node as a neighbour now have lower pairs to evaluate
@@ -264,3 +265,36 @@ class Runs:
         near = np.unique(near[near >= 0])
         near = near[self.active[near] == 1]
         _update_open(near.astype(np.int64), self.tables, self.zlo, self.zhi)  # one specialisation: int64 ids
+
+    def partition(self) -> dict[str, np.ndarray]:
+        """The runs' extents and flags as :meth:`bonds_changed` has left them (copies, for a checkpoint): which
+        stretch a run keeps depends on the order its nodes lost bonds, so a restart restores them as they were."""
+        return {"run_start": self.start.copy(), "run_length": self.length.copy(), "run_active": self.active.copy()}
+
+    def restore_partition(self, part: dict[str, np.ndarray]) -> None:
+        """Continue from :meth:`partition` of the same model's runs (after :meth:`reset` with its initial flags)."""
+        self.start[:], self.length[:], self.active[:] = part["run_start"], part["run_length"], part["run_active"]
+        self.node_run[:] = -1
+        for r in range(len(self.start)):
+            self.node_run[self.start[r] : self.start[r] + self.length[r]] = r
+        fast = (self.node_run >= 0) & (self.active[np.maximum(self.node_run, 0)] == 1)
+        self.h[:] = fast
+        self.slow = np.flatnonzero(~fast).astype(np.int64)
+        _update_open(np.arange(len(self.start)), self.tables, self.zlo, self.zhi)
+
+    def _shrink(self, r: int, lost: np.ndarray) -> np.ndarray:
+        """Run r keeps its longest stretch without a node of ``lost`` (sorted nodes of r), or is deactivated when
+        there is none; returns the nodes that leave it (their node_run becomes -1 when r stays active)."""
+        s, n = int(self.start[r]), int(self.length[r])
+        edges = np.concatenate([[-1], lost - s, [n]])
+        gaps = np.diff(edges) - 1
+        g = int(np.argmax(gaps))
+        a, b = int(edges[g]) + 1, int(edges[g + 1])
+        nodes = np.arange(s, s + n)
+        if b <= a:
+            self.active[r] = 0
+            return nodes
+        self.start[r], self.length[r] = s + a, b - a
+        moved = np.concatenate([nodes[:a], nodes[b:]])
+        self.node_run[moved] = -1
+        return moved

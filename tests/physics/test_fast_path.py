@@ -10,7 +10,7 @@ from pdfail_plugins.critical_stretch import CriticalStretch
 from pdfail_plugins.mnsc import MNSC
 
 from pdfail.model.geometry import Circle, Difference, Rectangle, Segment
-from pdfail.solver.fast_path import _update_open
+from pdfail.solver.fast_path import Runs, _update_open
 from pdfail.solver.loading import Constraint, Loading
 from pdfail.solver.simulation import Simulation
 from tests.helpers import plate
@@ -116,7 +116,7 @@ def test_growing_crack_same_with_and_without_fast_path(criterion):
     slow, fast = growing_crack(False, criterion), growing_crack(True, criterion)
     assert slow.broken_pairs > 20  # the crack grew, so runs left the fast path during the run
     r = fast.runs
-    assert r.active.sum() < len(r.active)
+    assert r.fast_nodes < Runs(fast.model, fast.model.disc.alive0).fast_nodes  # runs shrank or left as it grew
     # the incrementally kept flags equal a fresh computation: h marks nodes of active runs, the open ranges
     # of lower pairs are exact
     in_active = (r.node_run >= 0) & (r.active[np.maximum(r.node_run, 0)] == 1)
@@ -128,6 +128,39 @@ def test_growing_crack_same_with_and_without_fast_path(criterion):
     assert (hi[act] > 0).any()  # some lower pairs are evaluated from the run's side (next to the crack)
     assert fast.broken_pairs == slow.broken_pairs and np.array_equal(fast.alive, slow.alive)
     assert np.abs(fast.u - slow.u).max() <= 1e-9 * np.abs(slow.u).max()
+
+
+def test_a_run_keeps_its_longest_intact_stretch():
+    model = plate(**BODIES["cracked_plate"])
+    runs = Runs(model, model.disc.alive0.copy())
+    r = int(np.flatnonzero(runs.length == runs.length.max())[0])
+    s, n = int(runs.start[r]), int(runs.length[r])
+    slow = len(runs.slow)
+    runs.bonds_changed(np.array([s + 10, s + n - 3]))  # the stretch between them is the longest
+    assert (runs.start[r], runs.length[r], runs.active[r]) == (s + 11, n - 14, 1)
+    left = np.r_[s:s + 11, s + n - 3:s + n]
+    assert len(runs.slow) == slow + len(left) and np.isin(left, runs.slow).all()
+    assert (runs.node_run[left] == -1).all() and (runs.h[left] == 0).all() and (runs.h[s + 11:s + n - 3] == 1).all()
+    runs.bonds_changed(np.arange(s + 11, s + n - 3))  # no intact node left: the run leaves the fast path
+    assert runs.active[r] == 0 and np.isin(np.arange(s, s + n), runs.slow).all()
+
+
+def test_a_restored_partition_equals_the_one_the_breaks_left():
+    """Which stretch a run keeps depends on the order its nodes lost bonds: a checkpoint carries the partition."""
+    model = plate(**BODIES["cracked_plate"])
+    runs = Runs(model, model.disc.alive0.copy())
+    r = int(np.flatnonzero(runs.length == runs.length.max())[0])
+    s = int(runs.start[r])
+    n = int(runs.length[r])
+    for lost in ([s + n // 3], [s + n - 2], [int(runs.start[r + 1])]):  # the order decides what r keeps
+        runs.bonds_changed(np.array(lost))
+    again = Runs(model, model.disc.alive0.copy())
+    again.restore_partition(runs.partition())
+    for name in ("start", "length", "active", "node_run", "h", "slow", "zlo", "zhi"):
+        a, b = getattr(runs, name), getattr(again, name)
+        assert np.array_equal(a, b) if name not in ("zlo", "zhi") else np.array_equal(a[runs.active == 1],
+                                                                                   b[runs.active == 1]), name
+    assert runs.active[r] == 1 and runs.length[r] < n
 
 
 def test_set_alive_rebuilds_the_partition():
