@@ -11,6 +11,8 @@ the CSR kernels, which handle any family. Both paths compute the same float64 su
 
 from __future__ import annotations
 
+import itertools
+
 import numba as nb
 import numpy as np
 
@@ -20,6 +22,8 @@ from .kernels.arguments import RunTables
 
 #: nodes per run: short enough that a breaking bond sends few nodes to the slow path, long enough to vectorise
 RUN_LENGTH = 64
+#: shortest stretch of a run that stays on the fast path when other nodes of the run lose bonds
+MIN_RUN = 8
 
 
 @nb.njit(cache=True, inline="always")
@@ -209,6 +213,12 @@ class Runs:
         self.h = (self.node_run >= 0).astype(np.float64)
         self.zlo = np.zeros((len(self.start), S), np.int32)
         self.zhi = np.zeros((len(self.start), S), np.int32)
+        self._group()
+        _update_open(np.arange(len(self.start)), self.tables, self.zlo, self.zhi)
+
+    def _group(self) -> None:
+        """The band pointer (runs are sorted by start, so by grid row) and ``tables``, from the run arrays."""
+        d = self.model.disc
         R = max(1, int(d.stencil.radius))
         band = d.grid[self.start, 1].astype(np.int64) // R if len(self.start) else np.zeros(0, np.int64)
         n_bands = int(band[-1]) + 1 if len(band) else 0
@@ -228,7 +238,6 @@ class Runs:
             self.band_ptr,
             self.scf,
         )
-        _update_open(np.arange(len(self.start)), self.tables, self.zlo, self.zhi)
 
     def _interior_scf(self) -> float:
         """The interior surface-correction factor: that of the full-family node nearest the centre (1 without)."""
@@ -248,53 +257,65 @@ class Runs:
         return self.model.disc.n_nodes - len(self.slow)
 
     def bonds_changed(self, nodes: np.ndarray) -> None:
-        """Nodes that lost a bond leave the fast path; each of their runs keeps its longest stretch of nodes that
-        did not (any stretch of a run is a run of the same pattern), and the rest of it leaves too."""
+        """Nodes that lost a bond leave the fast path. Their runs keep each stretch of at least :data:`MIN_RUN`
+        nodes that lost none (any stretch of a run is a run of the same pattern): the first stays the run, the
+        others become runs of their own; the rest of the run leaves too. The result is the maximal intact
+        stretches whatever the order of the breaks, so a restart that replays them gets the same runs."""
         nodes = np.unique(nodes)
         runs = self.node_run[nodes]
         nodes, runs = nodes[runs >= 0], runs[runs >= 0]
         nodes, runs = nodes[self.active[runs] == 1], runs[self.active[runs] == 1]
         if not len(runs):
             return
-        moved = np.concatenate([self._shrink(int(r), nodes[runs == r]) for r in np.unique(runs)])
-        self.slow = np.sort(np.concatenate([self.slow, moved]))
-        self.h[moved] = 0.0
-        d = self.model.disc  # runs that have a moved node as a neighbour now have lower pairs to evaluate
-        bonds, _ = bonds_of(moved, d.row_ptr)
+        moved, extra = [], []
+        for r in np.unique(runs):
+            out, more = self._split(int(r), nodes[runs == r])
+            moved.append(out)
+            extra += [(int(r), start, n) for start, n in more]
+        if extra:
+            self._insert(extra)
+        left = np.concatenate(moved)
+        self.slow = np.sort(np.concatenate([self.slow, left]))
+        self.h[left] = 0.0
+        d = self.model.disc  # runs that have a node that left as a neighbour now have lower pairs to evaluate
+        bonds, _ = bonds_of(left, d.row_ptr)
         near = self.node_run[d.col[bonds]]
         near = np.unique(near[near >= 0])
         near = near[self.active[near] == 1]
         _update_open(near.astype(np.int64), self.tables, self.zlo, self.zhi)  # one specialisation: int64 ids
 
-    def partition(self) -> dict[str, np.ndarray]:
-        """The runs' extents and flags as :meth:`bonds_changed` has left them (copies, for a checkpoint): which
-        stretch a run keeps depends on the order its nodes lost bonds, so a restart restores them as they were."""
-        return {"run_start": self.start.copy(), "run_length": self.length.copy(), "run_active": self.active.copy()}
-
-    def restore_partition(self, part: dict[str, np.ndarray]) -> None:
-        """Continue from :meth:`partition` of the same model's runs (after :meth:`reset` with its initial flags)."""
-        self.start[:], self.length[:], self.active[:] = part["run_start"], part["run_length"], part["run_active"]
-        self.node_run[:] = -1
-        for r in range(len(self.start)):
-            self.node_run[self.start[r] : self.start[r] + self.length[r]] = r
-        fast = (self.node_run >= 0) & (self.active[np.maximum(self.node_run, 0)] == 1)
-        self.h[:] = fast
-        self.slow = np.flatnonzero(~fast).astype(np.int64)
-        _update_open(np.arange(len(self.start)), self.tables, self.zlo, self.zhi)
-
-    def _shrink(self, r: int, lost: np.ndarray) -> np.ndarray:
-        """Run r keeps its longest stretch without a node of ``lost`` (sorted nodes of r), or is deactivated when
-        there is none; returns the nodes that leave it (their node_run becomes -1 when r stays active)."""
+    def _split(self, r: int, lost: np.ndarray) -> tuple[np.ndarray, list[tuple[int, int]]]:
+        """Run r keeps its first stretch of at least MIN_RUN nodes without a node of ``lost`` (sorted nodes of r),
+        or is deactivated when there is none. Returns the nodes that leave the fast path (their node_run becomes
+        -1 when r stays active) and (start, length) of r's further such stretches."""
         s, n = int(self.start[r]), int(self.length[r])
         edges = np.concatenate([[-1], lost - s, [n]])
-        gaps = np.diff(edges) - 1
-        g = int(np.argmax(gaps))
-        a, b = int(edges[g]) + 1, int(edges[g + 1])
+        keep = [(s + int(a) + 1, int(b - a) - 1) for a, b in itertools.pairwise(edges) if b - a - 1 >= MIN_RUN]
         nodes = np.arange(s, s + n)
-        if b <= a:
+        if not keep:
             self.active[r] = 0
-            return nodes
-        self.start[r], self.length[r] = s + a, b - a
-        moved = np.concatenate([nodes[:a], nodes[b:]])
-        self.node_run[moved] = -1
-        return moved
+            return nodes, []
+        stays = np.zeros(n, bool)
+        for a, m in keep:
+            stays[a - s : a - s + m] = True
+        self.node_run[nodes[~stays]] = -1
+        self.start[r], self.length[r] = keep[0]
+        return nodes[~stays], keep[1:]
+
+    def _insert(self, extra: list[tuple[int, int, int]]) -> None:
+        """New active runs (after run r, start, length), each placed after r so that runs stay sorted by start; the
+        other runs are renumbered in node_run."""
+        extra.sort()
+        after = np.array([e[0] for e in extra], np.int64)
+        pos = after + 1
+        self.start = np.insert(self.start, pos, [e[1] for e in extra])
+        self.length = np.insert(self.length, pos, [e[2] for e in extra])
+        self.pattern = np.insert(self.pattern, pos, self.pattern[after])
+        self.active = np.insert(self.active, pos, 1)
+        self.zlo = np.insert(self.zlo, pos, 0, axis=0)
+        self.zhi = np.insert(self.zhi, pos, 0, axis=0)
+        old = self.node_run >= 0
+        self.node_run[old] += np.searchsorted(pos, self.node_run[old], side="right").astype(np.int32)
+        for i, (_, start, n) in enumerate(extra):
+            self.node_run[start : start + n] = pos[i] + i  # np.insert put the i-th new run there
+        self._group()

@@ -314,12 +314,12 @@ class Simulation:
         }
         if self.work is not None:
             out.update(work=self.work.copy(), e_old=self._e_old.copy(), t_old=self._t_old.copy())
-        return out | self.runs.partition()
+        return out
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
-        """Continue from :meth:`state`. The fast-path partition is restored as the run left it (a checkpoint
-        without it: the initial runs, less the nodes that lost a bond since), so every node takes the same kernels
-        as before the interruption."""
+        """Continue from :meth:`state`. The fast-path partition is rebuilt as the run left it (the initial runs,
+        less the nodes that lost a bond since: :meth:`Runs.bonds_changed` gives the same runs whatever the order
+        of the breaks), so every node takes the same kernels as before the interruption."""
         d = self.model.disc
         for name in ("u", "v", "a", "f"):
             if name in state:  # f: the last forces, for the energy ledger's first step (pdfail.solver.observables)
@@ -329,13 +329,10 @@ class Simulation:
         self.alive[:] = d.alive0
         self.runs.reset(self.alive)
         self.alive[:] = state["alive"]
-        if "run_start" in state and len(state["run_start"]) == len(self.runs.start):
-            self.runs.restore_partition(state)
-        else:
-            src = np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))
-            lost = np.unique(src[(d.alive0 != 0) & (self.alive == 0)])
-            if len(lost):
-                self.runs.bonds_changed(lost)
+        src = np.repeat(np.arange(d.n_nodes), np.diff(d.row_ptr))
+        lost = np.unique(src[(d.alive0 != 0) & (self.alive == 0)])
+        if len(lost):
+            self.runs.bonds_changed(lost)
         if self.stress is not None:
             self._update_shape_tensors(np.arange(d.n_nodes))
         if self.work is not None:

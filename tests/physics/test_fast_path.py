@@ -10,7 +10,7 @@ from pdfail_plugins.critical_stretch import CriticalStretch
 from pdfail_plugins.mnsc import MNSC
 
 from pdfail.model.geometry import Circle, Difference, Rectangle, Segment
-from pdfail.solver.fast_path import Runs, _update_open
+from pdfail.solver.fast_path import MIN_RUN, Runs, _update_open
 from pdfail.solver.loading import Constraint, Loading
 from pdfail.solver.simulation import Simulation
 from tests.helpers import plate
@@ -130,37 +130,42 @@ def test_growing_crack_same_with_and_without_fast_path(criterion):
     assert np.abs(fast.u - slow.u).max() <= 1e-9 * np.abs(slow.u).max()
 
 
-def test_a_run_keeps_its_longest_intact_stretch():
+def test_a_run_keeps_its_intact_stretches_of_at_least_min_run_nodes():
     model = plate(**BODIES["cracked_plate"])
     runs = Runs(model, model.disc.alive0.copy())
     r = int(np.flatnonzero(runs.length == runs.length.max())[0])
-    s, n = int(runs.start[r]), int(runs.length[r])
+    s, n, P, count = int(runs.start[r]), int(runs.length[r]), int(runs.pattern[r]), len(runs.start)
+    after = runs.node_run[int(runs.start[r + 1])]
     slow = len(runs.slow)
-    runs.bonds_changed(np.array([s + 10, s + n - 3]))  # the stretch between them is the longest
-    assert (runs.start[r], runs.length[r], runs.active[r]) == (s + 11, n - 14, 1)
-    left = np.r_[s:s + 11, s + n - 3:s + n]
-    assert len(runs.slow) == slow + len(left) and np.isin(left, runs.slow).all()
-    assert (runs.node_run[left] == -1).all() and (runs.h[left] == 0).all() and (runs.h[s + 11:s + n - 3] == 1).all()
-    runs.bonds_changed(np.arange(s + 11, s + n - 3))  # no intact node left: the run leaves the fast path
-    assert runs.active[r] == 0 and np.isin(np.arange(s, s + n), runs.slow).all()
+    assert n - 14 >= MIN_RUN
+    runs.bonds_changed(np.array([s + 10, s + n - 3]))  # stretches of 10, n - 14 and 2 nodes
+    assert len(runs.start) == count + 1 and runs.node_run[int(runs.start[r + 2])] == after + 1
+    assert (runs.start[r], runs.length[r]) == (s, 10) and (runs.start[r + 1], runs.length[r + 1]) == (s + 11, n - 14)
+    assert runs.pattern[r + 1] == P and runs.active[r] == runs.active[r + 1] == 1
+    assert (runs.node_run[s:s + 10] == r).all() and (runs.node_run[s + 11:s + n - 3] == r + 1).all()
+    left = np.array([s + 10, s + n - 3, s + n - 2, s + n - 1])
+    assert len(runs.slow) == slow + 4 and np.isin(left, runs.slow).all() and (runs.h[left] == 0).all()
+    runs.bonds_changed(np.arange(s, s + n, 2))  # no stretch of MIN_RUN left: both leave the fast path
+    assert runs.active[r] == runs.active[r + 1] == 0 and np.isin(np.arange(s, s + n), runs.slow).all()
 
 
-def test_a_restored_partition_equals_the_one_the_breaks_left():
-    """Which stretch a run keeps depends on the order its nodes lost bonds: a checkpoint carries the partition."""
+def test_breaks_in_any_order_leave_the_same_runs():
+    """A restart replays every lost node at once (Simulation.restore): it must give the runs the breaks left."""
     model = plate(**BODIES["cracked_plate"])
-    runs = Runs(model, model.disc.alive0.copy())
-    r = int(np.flatnonzero(runs.length == runs.length.max())[0])
-    s = int(runs.start[r])
-    n = int(runs.length[r])
-    for lost in ([s + n // 3], [s + n - 2], [int(runs.start[r + 1])]):  # the order decides what r keeps
-        runs.bonds_changed(np.array(lost))
-    again = Runs(model, model.disc.alive0.copy())
-    again.restore_partition(runs.partition())
-    for name in ("start", "length", "active", "node_run", "h", "slow", "zlo", "zhi"):
-        a, b = getattr(runs, name), getattr(again, name)
-        assert np.array_equal(a, b) if name not in ("zlo", "zhi") else np.array_equal(a[runs.active == 1],
-                                                                                   b[runs.active == 1]), name
-    assert runs.active[r] == 1 and runs.length[r] < n
+    steps = Runs(model, model.disc.alive0.copy())
+    r = int(np.flatnonzero(steps.length == steps.length.max())[0])
+    s, n = int(steps.start[r]), int(steps.length[r])
+    lost = [[s + n // 3], [s + n - 2], [s + 2 * n // 3], [int(steps.start[r + 1]) + 9]]
+    for nodes in lost:
+        steps.bonds_changed(np.array(nodes))
+    once = Runs(model, model.disc.alive0.copy())
+    once.bonds_changed(np.concatenate(lost))
+    for runs in (steps, once):
+        assert np.array_equal(runs.h == 1.0, np.isin(np.arange(model.n_nodes), runs.slow, invert=True))
+    act_s, act_o = steps.active == 1, once.active == 1
+    for name in ("start", "length", "pattern", "zlo", "zhi"):
+        assert np.array_equal(getattr(steps, name)[act_s], getattr(once, name)[act_o]), name
+    assert np.array_equal(steps.slow, once.slow) and np.array_equal(steps.h, once.h)
 
 
 def test_set_alive_rebuilds_the_partition():
