@@ -5,8 +5,9 @@ the same family *shape*: the same stencil entries, in the same order, with neigh
 q-th bond. Interior nodes all share the full stencil; the nodes of a band along the top or bottom edge share
 a partial one. A *run* is up to :data:`RUN_LENGTH` consecutive nodes with one shape (a *pattern*: row length,
 stencil ids, offsets) whose bonds are all intact and (with surface correction) all carry the reference
-node's factor. A run stays active until one of its nodes loses a bond; from then on its nodes go through
-the CSR kernels, which handle any family. Both paths compute the same float64 sums in the same order.
+node's factor. When nodes of a run lose bonds they go through the CSR kernels, which handle any family, and
+so do the run's intact stretches shorter than :data:`MIN_RUN`; its longer intact stretches stay runs
+(:meth:`Runs.bonds_changed`). Both paths compute the same float64 expressions.
 """
 
 from __future__ import annotations
