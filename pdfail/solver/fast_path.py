@@ -265,7 +265,8 @@ class Runs:
         nodes = np.unique(nodes)
         runs = self.node_run[nodes]
         nodes, runs = nodes[runs >= 0], runs[runs >= 0]
-        nodes, runs = nodes[self.active[runs] == 1], runs[self.active[runs] == 1]
+        live = self.active[runs] == 1
+        nodes, runs = nodes[live], runs[live]
         if not len(runs):
             return
         moved, extra = [], []
@@ -299,9 +300,10 @@ class Runs:
         stays = np.zeros(n, bool)
         for a, m in keep:
             stays[a - s : a - s + m] = True
-        self.node_run[nodes[~stays]] = -1
+        left = nodes[~stays]
+        self.node_run[left] = -1
         self.start[r], self.length[r] = keep[0]
-        return nodes[~stays], keep[1:]
+        return left, keep[1:]
 
     def _insert(self, extra: list[tuple[int, int, int]]) -> None:
         """New active runs (after run r, start, length), each placed after r so that runs stay sorted by start; the
