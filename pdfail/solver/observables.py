@@ -257,6 +257,6 @@ class EnergyLedger:
 def broken_bond_count(sim: Simulation) -> np.ndarray:
     """Bonds of each node broken during the run (intact at t = 0, broken now), uint16 (n,)."""
     d = sim.model.disc
-    lost = np.zeros(d.n_bonds + 1, np.int64)
-    np.cumsum(d.alive0 > sim.alive, out=lost[1:])
-    return (lost[d.row_ptr[1:]] - lost[d.row_ptr[:-1]]).astype(np.uint16)
+    gone = np.flatnonzero(d.alive0 > sim.alive)  # few: a prefix sum over every bond cost 8 % of a DLSP run
+    rows = np.searchsorted(d.row_ptr, gone, side="right") - 1
+    return np.bincount(rows, minlength=d.n_nodes).astype(np.uint16)

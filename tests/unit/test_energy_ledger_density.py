@@ -26,3 +26,22 @@ def test_ledger_density_matches_lps_density_on_a_cracked_plate_with_broken_bonds
     observables.node_energy(every, model.bonds, sim.alive, model.tables, model.constants, sim.u,
                             model.energy_coefficient(), out)
     assert np.allclose(out, expected, rtol=1e-9, atol=1e-12 * expected.max())
+
+
+def test_broken_bond_count_counts_each_row_of_bonds_broken_since_the_start():
+    from pdfail.solver.observables import broken_bond_count
+
+    model = plate(20, 15, m=3.0, cracks=[Segment(0.005, 0.007, 0.012, 0.007)])  # pre-cracked: alive0 has zeros
+    sim = simulation(model)
+    d = model.disc
+    assert (d.alive0 == 0).any()
+    rng = np.random.default_rng(3)
+    sim.alive[rng.random(len(sim.alive)) < 0.05] = 0
+    sim.alive[d.row_ptr[7] : d.row_ptr[8]] = 0  # one whole row
+    expected = [int(((d.alive0[a:b] == 1) & (sim.alive[a:b] == 0)).sum()) for a, b in zip(d.row_ptr[:-1], d.row_ptr[1:])]
+    got = broken_bond_count(sim)
+    assert got.dtype == np.uint16 and got.shape == (model.n_nodes,)
+    np.testing.assert_array_equal(got, expected)
+    assert got[7] == int(d.alive0[d.row_ptr[7] : d.row_ptr[8]].sum()) > 0
+    sim.alive[:] = d.alive0
+    assert not broken_bond_count(sim).any()
