@@ -38,7 +38,8 @@ def test_broken_bond_count_counts_each_row_of_bonds_broken_since_the_start():
     rng = np.random.default_rng(3)
     sim.alive[rng.random(len(sim.alive)) < 0.05] = 0
     sim.alive[d.row_ptr[7] : d.row_ptr[8]] = 0  # one whole row
-    expected = [int(((d.alive0[a:b] == 1) & (sim.alive[a:b] == 0)).sum()) for a, b in zip(d.row_ptr[:-1], d.row_ptr[1:])]
+    rows = zip(d.row_ptr[:-1], d.row_ptr[1:], strict=True)
+    expected = [int(((d.alive0[a:b] == 1) & (sim.alive[a:b] == 0)).sum()) for a, b in rows]
     got = broken_bond_count(sim)
     assert got.dtype == np.uint16 and got.shape == (model.n_nodes,)
     np.testing.assert_array_equal(got, expected)
