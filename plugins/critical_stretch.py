@@ -17,6 +17,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
+from pdfail.model.bond_index import bonds_of
 from pdfail.model.materials import (
     critical_stretch_bond_based,
     critical_stretch_lps,
@@ -50,24 +51,6 @@ def _hot_nodes(smax, smin, s0, tension_only):
     return out[:n]
 
 
-@nb.njit(cache=True)
-def _mark(nodes, offsets, values, row_ptr, s0, tension_only, last, mask):
-    """Clear the rows marked last step, then mask[k] = s > s0 (or |s| > s0) on the rows of ``nodes``; returns
-    the number of bonds marked."""
-    for t in range(len(last)):
-        i = last[t]
-        mask[row_ptr[i] : row_ptr[i + 1]] = False
-    count = 0
-    for t in range(len(nodes)):
-        a = row_ptr[nodes[t]]
-        for q in range(offsets[t], offsets[t + 1]):
-            s = values[q]
-            hit = s > s0 if tension_only else abs(s) > s0
-            mask[a + q - offsets[t]] = hit
-            count += hit
-    return count
-
-
 class CriticalStretch(FailureCriterion):
     """Break a bond when s > s0 (or |s| > s0 with ``tension_only: false``)."""
 
@@ -98,28 +81,19 @@ class CriticalStretch(FailureCriterion):
                 "criterion 'critical_stretch': parameter s0 is required (give params.s0, params.G0 or material.G0)"
             )
         self.s0 = s0
-        self._mask = np.zeros(context.n_bonds, bool)
-        self._last = np.zeros(0, np.int64)
 
     def propose(self, fields):
         # broken bonds carry stretch 0, so they are never proposed again
         tension_only = self.params.tension_only
         hot = _hot_nodes(fields.stretch_max, fields.stretch_min, self.s0, tension_only)
-        offsets, values = fields.row_stretch(hot)
-        n = _mark(hot, offsets, values, fields.row_ptr, self.s0, tension_only, self._last, self._mask)
-        self._last = hot
-        return self._mask if n else None
+        if not len(hot):
+            return None
+        _, values = fields.row_stretch(hot)  # the rows of ``hot`` in CSR order, as bonds_of lists them
+        hit = values > self.s0 if tension_only else np.abs(values) > self.s0
+        return bonds_of(hot, fields.row_ptr)[0][hit]
 
     def describe(self):
         return {**self.params.model_dump(), "s0_resolved": getattr(self, "s0", None)}
-
-    def state(self):
-        """The reused mask and the hot rows it was last written on (cleared by the next propose)."""
-        return {"mask": self._mask.copy(), "last": self._last.copy()}
-
-    def restore(self, state):
-        self._mask[:] = state["mask"]
-        self._last = np.asarray(state["last"], np.int64).copy()
 
 
 @hookimpl

@@ -27,6 +27,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
+from pdfail.model.bond_index import bonds_of
 
 # node tests / bond rules understood by the kernel
 RULE_MNSC, RULE_TRESCA, RULE_MISES = 0, 1, 2
@@ -174,7 +175,10 @@ class TwoStageStressCriterion(FailureCriterion):
             self.candidates,
             self._mask,
         )
-        return self._mask if count else None
+        if not count:
+            return None
+        ks = bonds_of(np.flatnonzero(self.candidates), fields.row_ptr)[0]  # marks lie in the candidates' rows
+        return ks[self._mask[ks]]
 
     def state(self):
         """Last step's candidate flags and the reused mask (the kernel rewrites the candidates' rows)."""

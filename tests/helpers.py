@@ -1,6 +1,8 @@
 """Small builders shared by the tests (no case file needed)."""
 from __future__ import annotations
 
+import numpy as np
+
 from pdfail.model.discretization import discretize
 from pdfail.model.geometry import Rectangle
 from pdfail.model.lps import build_model
@@ -41,3 +43,12 @@ class Interrupt:
         self.calls += 1
         if self.calls == self.n:
             raise KeyboardInterrupt
+
+
+def as_mask(proposal, n_bonds):
+    """A criterion's proposal (None, bond indices or a bool mask) as a bool mask of shape (n_bonds,), or None."""
+    if proposal is None or proposal.dtype == np.bool_:
+        return proposal
+    mask = np.zeros(n_bonds, bool)
+    mask[proposal] = True
+    return mask

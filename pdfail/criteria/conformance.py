@@ -13,9 +13,9 @@ Every test runs once per case, on small plates whose nodes all follow a prescrib
 notch in mode I and in mixed mode), so a test is exact, fast and independent of the criterion's threshold:
 
 - the interface is valid (name, summary, needs, Params with extra="forbid", a declared strength is a param);
-- under every loading the mask is None or a bool array of shape (n_bonds,), ``propose`` never writes the
-  fields, broken bonds stay broken and only intact bonds are proposed (a stale entry left in a reused mask
-  buffer shows up as a proposed broken bond);
+- under every loading the proposal is None, a bool mask of shape (n_bonds,) or a 1-D integer array of bond
+  indices in range, ``propose`` never writes the fields, broken bonds stay broken and only intact bonds are
+  proposed (a stale entry left in a reused mask buffer shows up as a proposed broken bond);
 - nothing breaks at zero load or under a rigid translation (plain and notched plate);
 - something breaks under each loading of ``Case.breaks_under`` (default: every loading not in
   ``holds_under``) up to ``max_strain``, and nothing under those of ``holds_under``; at a notch the first

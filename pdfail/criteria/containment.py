@@ -4,7 +4,8 @@
   :class:`pdfail.errors.PdfailError` from ``bind`` (a parameter/material mismatch, reported as bad input)
   becomes a CriterionFault naming the criterion, the step and the ``file:line`` of the plugin's raising frame,
   with the full traceback kept in ``details`` (the run folder's error.txt);
-- :func:`check_mask` refuses a proposal that is not a bool numpy array of shape (n_bonds,) (or None);
+- :func:`proposed_bonds` refuses a proposal that is not None, a bool mask of shape (n_bonds,) or a 1-D integer
+  array of bond indices in range;
 - :func:`protect` makes the arrays of a :class:`Fields` read-only views, so a plugin that writes into
   ``fields.alive`` (or any other field) fails loudly instead of corrupting the run. The views are made once
   per run and reused (a few microseconds per step in all); the solver's own arrays stay writable.
@@ -128,30 +129,43 @@ def call_bind(criterion: FailureCriterion, context: CriterionContext) -> None:
         raise _fault(criterion, "bind", exc) from exc
 
 
-def check_mask(criterion: FailureCriterion, mask: object, n_bonds: int, where: str) -> np.ndarray | None:
-    """The proposal if it is None or a bool array of shape (n_bonds,); a CriterionFault naming the criterion
-    otherwise."""
-    if mask is None:
+def proposed_bonds(criterion: FailureCriterion, proposal: object, n_bonds: int, where: str) -> np.ndarray | None:
+    """The bonds a proposal names, as int64 indices (None when it names none): ``proposal`` is None, a bool
+    mask of shape (n_bonds,) or a 1-D integer array of bond indices in [0, n_bonds); anything else is a
+    CriterionFault naming the criterion. Indices spare the solver a scan of the whole mask."""
+    if proposal is None:
         return None
-    expected = f"expected None or a bool numpy array of shape ({n_bonds},)"
-    if not isinstance(mask, np.ndarray):
-        raise CriterionFault(f"criterion {criterion.name!r} returned a {type(mask).__name__} from {where}; {expected}")
-    if mask.dtype != np.bool_ or mask.shape != (n_bonds,):
+    expected = f"expected None, a bool mask of shape ({n_bonds},) or a 1-D integer array of bond indices"
+    if not isinstance(proposal, np.ndarray):
         raise CriterionFault(
-            f"criterion {criterion.name!r} returned an array of dtype {mask.dtype} and shape "
-            f"{mask.shape} from {where}; {expected}"
+            f"criterion {criterion.name!r} returned a {type(proposal).__name__} from {where}; {expected}"
         )
-    return mask
+    if proposal.dtype == np.bool_ and proposal.shape == (n_bonds,):
+        ks = np.flatnonzero(proposal)
+    elif proposal.dtype.kind in "iu" and proposal.ndim == 1:
+        ks = proposal.astype(np.int64, copy=False)
+        if len(ks) and (ks.min() < 0 or ks.max() >= n_bonds):
+            raise CriterionFault(
+                f"criterion {criterion.name!r} returned bond indices from {ks.min()} to {ks.max()} from {where}; "
+                f"bonds are numbered 0 to {n_bonds - 1}"
+            )
+    else:
+        raise CriterionFault(
+            f"criterion {criterion.name!r} returned an array of dtype {proposal.dtype} and shape "
+            f"{proposal.shape} from {where}; {expected}"
+        )
+    return ks if len(ks) else None
 
 
 def call_propose(criterion: FailureCriterion, fields: Fields) -> np.ndarray | None:
-    """``criterion.propose(fields)`` with read-only fields, checked; any exception is a CriterionFault."""
+    """The bond indices ``criterion.propose(fields)`` proposes (None for none), with read-only fields, checked by
+    :func:`proposed_bonds`; any exception is a CriterionFault."""
     views = _views_of.get(criterion)
     if views is None:
         views = _views_of[criterion] = {}
     where = f"propose at step {fields.step} (t = {fields.time:.4g} s)"
     try:
-        mask = criterion.propose(protect(fields, views))
+        proposal = criterion.propose(protect(fields, views))
     except Exception as exc:  # a plugin's bug becomes one line, not a traceback
         raise _fault(criterion, where, exc) from exc
-    return check_mask(criterion, mask, fields.n_bonds, where)
+    return proposed_bonds(criterion, proposal, fields.n_bonds, where)

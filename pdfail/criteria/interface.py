@@ -171,7 +171,8 @@ class FailureCriterion:
         return out
 
     def propose(self, fields: Fields) -> np.ndarray | None:
-        """Return a boolean mask of shape (n_bonds,) marking bonds to break now, or None if none."""
+        """The bonds to break now: a 1-D integer array of bond indices (the cheapest for the solver when few
+        break), a boolean mask of shape (n_bonds,), or None if none. Bonds already broken are ignored."""
         raise NotImplementedError
 
     def describe(self) -> dict[str, Any]:

@@ -21,12 +21,14 @@ import math
 
 import numpy as np
 
+from ..errors import CriterionFault
 from ..model.discretization import discretize
 from ..model.geometry import Rectangle, Segment
 from ..model.lps import Model, build_model
 from ..model.materials import Material
 from ..solver.loading import Loading
 from ..solver.simulation import Simulation
+from .containment import proposed_bonds
 from .interface import FailureCriterion
 
 #: The kit's loadings, in the order they are checked.
@@ -121,7 +123,7 @@ class PrescribedMotion(Loading):
 
 
 class Recorder:
-    """Wraps ``propose``: checks every returned mask and that the fields are left untouched.
+    """Wraps ``propose``: checks every proposal (mask or indices) and that the fields are left untouched.
 
     ``masks[s]`` is None or the indices proposed after step s + 1; ``errors`` lists contract violations.
     """
@@ -141,18 +143,13 @@ class Recorder:
         for k, v in before.items():
             if not np.array_equal(v, getattr(fields, k)):
                 self.errors.append(f"step {fields.step}: propose modified fields.{k}")
-        if mask is None:
-            self.masks.append(None)
-            return None
-        if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_ or mask.shape != (fields.n_bonds,):
-            self.errors.append(
-                f"step {fields.step}: mask must be a bool ndarray of shape ({fields.n_bonds},), got "
-                f"{type(mask).__name__} {getattr(mask, 'dtype', '')} {getattr(mask, 'shape', '')}"
-            )
-            self.masks.append(None)
-            return None
-        self.masks.append(np.flatnonzero(mask))
-        return mask
+        try:
+            ks = proposed_bonds(self.criterion, mask, fields.n_bonds, f"propose at step {fields.step}")
+        except CriterionFault as exc:
+            self.errors.append(f"step {fields.step}: {exc}")
+            ks = None
+        self.masks.append(None if ks is None else ks.copy())  # a plugin may reuse its index buffer
+        return ks
 
 
 def run_prescribed(criterion: FailureCriterion, model: Model, ux: np.ndarray, uy: np.ndarray, steps: int):

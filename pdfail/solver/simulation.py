@@ -230,11 +230,12 @@ class Simulation:
             self._apply(call_propose(self.criterion, self.fields()))
         return self.broken_pairs - before
 
-    def _apply(self, mask: np.ndarray | None) -> None:
-        """Break the proposed bonds (a mask checked by :func:`pdfail.criteria.containment.check_mask`)."""
-        if mask is None:
+    def _apply(self, ks: np.ndarray | None) -> None:
+        """Break the proposed bonds ``ks`` (int64 indices from :func:`pdfail.criteria.containment.call_propose`);
+        bonds already broken are skipped."""
+        if ks is None:
             return
-        ks = np.flatnonzero(mask)  # as fast as a parallel compiled compaction, with nothing to compile
+        ks = ks[self.alive[ks] != 0]
         if not len(ks):
             return
         d = self.model.disc

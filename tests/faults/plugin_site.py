@@ -1,7 +1,7 @@
 """A throwaway plugin distribution with a real ``pdfail`` entry point, written into a folder put on sys.path.
 
-Its criteria make one mistake each (raise in propose or bind, return a list or a wrong shape, write into
-``fields.alive``); further entry points can be broken (a module that does not exist) or register a name a
+Its criteria make one mistake each (raise in propose or bind, return a list, a wrong shape or a bond index out
+of range, write into ``fields.alive``); further entry points can be broken (a module that does not exist) or register a name a
 built-in has. Spawned study workers inherit the parent's sys.path, so they load it too.
 """
 from __future__ import annotations
@@ -51,6 +51,13 @@ PLUGIN = textwrap.dedent('''
             return np.zeros(fields.n_bonds + 1, bool)
 
 
+    class IndexOutOfRange(_Base):
+        name = "index_out_of_range"
+
+        def mistake(self, fields):
+            return np.array([0, fields.n_bonds], np.int64)
+
+
     class WritesAlive(_Base):
         name = "writes_alive"
 
@@ -61,7 +68,7 @@ PLUGIN = textwrap.dedent('''
 
     @hookimpl
     def pdfail_register_criteria(register):
-        for cls in (RaiseInPropose, RaiseInBind, ReturnsList, WrongShape, WritesAlive):
+        for cls in (RaiseInPropose, RaiseInBind, ReturnsList, WrongShape, IndexOutOfRange, WritesAlive):
             register(cls)
     ''')
 

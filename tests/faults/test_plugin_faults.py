@@ -59,8 +59,11 @@ def assert_contained(code, err, out, words):
     ("raise_in_propose", ["'raise_in_propose'", "propose at step 3", "ZeroDivisionError: the plugin divided by zero",
                           "pdfail_faulty_plugin.py:"]),
     ("writes_alive", ["'writes_alive'", "propose at step 3", "read-only", "pdfail_faulty_plugin.py:"]),
-    ("returns_list", ["'returns_list'", "returned a list from propose at step 3", "bool numpy array"]),
-    ("wrong_shape", ["'wrong_shape'", "shape (", "from propose at step 3", "bool numpy array"]),
+    ("returns_list", ["'returns_list'", "returned a list from propose at step 3", "bool mask of shape",
+                      "integer array of bond indices"]),
+    ("wrong_shape", ["'wrong_shape'", "shape (", "from propose at step 3", "bool mask of shape"]),
+    ("index_out_of_range", ["'index_out_of_range'", "bond indices from 0 to", "from propose at step 3",
+                            "bonds are numbered 0 to"]),
 ])
 def test_a_fault_in_propose_is_one_line_exit_4_and_kept_with_the_run(site, tmp_path, capsys, criterion, words):
     code, err, out = run_cli(tmp_path, capsys, criterion)

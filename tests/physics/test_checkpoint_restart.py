@@ -111,6 +111,6 @@ def test_criterion_state_round_trips_exactly(criterion):
     fresh = build_case(parse_case(data)).criterion
     fresh.restore(saved)
     again = fresh.state()
-    assert saved.keys() == again.keys() and (criterion == "energy" or saved)
+    assert saved.keys() == again.keys() and (criterion != "mnsc" or saved)  # only mnsc keeps arrays between steps
     for key in saved:
         assert np.array_equal(saved[key], again[key]) and saved[key].dtype == again[key].dtype, key

@@ -9,7 +9,7 @@ import pytest
 
 from pdfail.criteria.registry import load_criteria
 from pdfail.model.materials import Material
-from tests.helpers import PMMA, affine, interior, plate, simulation
+from tests.helpers import PMMA, affine, as_mask, interior, plate, simulation
 
 REG = load_criteria()
 SIGMA_T = 5e6
@@ -22,7 +22,7 @@ def evaluate(model, crit, ux, uy, alive=None):
         sim.set_alive(alive)
     sim.set_displacement(ux, uy)
     sim.compute_forces()
-    return sim, crit.propose(sim.fields())
+    return sim, as_mask(crit.propose(sim.fields()), model.n_bonds)
 
 
 def uniaxial(model, sigma):

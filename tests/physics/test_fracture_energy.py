@@ -43,7 +43,7 @@ from pdfail.model.materials import (
 )
 from pdfail.solver.loading import Constraint, Loading, TimeFunction
 from pdfail.solver.simulation import Simulation
-from tests.helpers import plate
+from tests.helpers import as_mask, plate
 
 REG = load_criteria()
 G0, E = 300.0, 2.94e9
@@ -157,7 +157,7 @@ class CrackPlane:
         return getattr(self.inner, name)
 
     def propose(self, fields):
-        mask = self.inner.propose(fields)
+        mask = as_mask(self.inner.propose(fields), fields.n_bonds)
         return None if mask is None else mask & self.crossing
 
 

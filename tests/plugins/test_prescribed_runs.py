@@ -107,3 +107,32 @@ def test_compare_implementations_reports_the_first_step_that_differs():
     _, _, hb = prescribed_run(Case(REG["mnsc"], {"sigma_t": 5.5e6}, steps=20))
     assert np.array_equal(ha[diff.step - 1], hb[diff.step - 1]) and not np.array_equal(ha[diff.step], hb[diff.step])
     assert "uniaxial tension" in str(diff) and f"step {diff.step}" in str(diff)
+
+
+@pytest.mark.parametrize("name, params", [("mnsc", {"sigma_t": 5e6}), ("critical_stretch", {"s0": 0.01})])
+def test_a_proposal_as_bond_indices_breaks_what_the_same_proposal_as_a_mask_breaks(name, params):
+    base = REG[name]
+
+    class AsMask(base):  # the same criterion, proposing a bool mask instead of bond indices
+        def propose(self, fields):
+            ks = super().propose(fields)
+            if ks is None:
+                return None
+            assert ks.dtype.kind == "i" and ks.ndim == 1  # the built-in proposes indices
+            mask = np.zeros(fields.n_bonds, bool)
+            mask[ks] = True
+            return mask
+
+    class Repeats(base):  # indices in any order, with repeats and with bonds broken already
+        def propose(self, fields):
+            ks = super().propose(fields)
+            if ks is None:
+                return None
+            broken = np.flatnonzero(fields.alive == 0)[:5]
+            return np.concatenate([ks[::-1], ks, broken]).astype(np.int32)
+
+    for other in (AsMask, Repeats):
+        diff = compare_implementations(base, other, params, steps=30)
+        assert diff is None, diff
+    _, _, history = prescribed_run(Case(base, params, steps=30), loading="mode_I")
+    assert (history[-1] == 0).sum() > (history[0] == 0).sum()  # the comparison saw bonds break
