@@ -58,13 +58,32 @@ def _node_measure(rule, a, b, c, nu_zz):
 
 @nb.njit(parallel=True, cache=True)
 def two_stage_kernel(
-    rule, mode, thr, thr_c, nu_zz, row_ptr, col, sid, alive, s_xi_x, s_xi_y, s_len, sxx, syy, sxy, valid, cand, mask
+    rule,
+    mode,
+    thr,
+    thr_c,
+    nu_zz,
+    row_ptr,
+    col,
+    sid,
+    alive,
+    s_xi_x,
+    s_xi_y,
+    s_len,
+    sxx,
+    syy,
+    sxy,
+    valid,
+    cand,
+    mask,
+    hits,
 ):
     """Stage 1 (node test) and stage 2 (bond rule) fused in one pass over nodes.
 
     ``cand`` holds last step's candidate flags on entry and this step's on exit: rows of last step's
     candidates are rewritten (cleared) and rows of this step's candidates filled, so the reused ``mask``
-    never keeps a stale True. Returns the number of bonds marked. thr_c <= 0 disables compression.
+    never keeps a stale True; ``hits[i]`` says whether a rewritten row holds a marked bond. Returns the number of
+    bonds marked. thr_c <= 0 disables compression.
     """
     n = len(row_ptr) - 1
     count = 0
@@ -80,6 +99,7 @@ def two_stage_kernel(
         if not (now or cand[i]):
             continue
         cand[i] = 1 if now else 0
+        row_hits = 0
         for k in range(row_ptr[i], row_ptr[i + 1]):
             hit = False
             if now and alive[k]:
@@ -111,7 +131,9 @@ def two_stage_kernel(
                         hit = sn * sn + 3.0 * tau * tau >= thr * thr
             mask[k] = hit
             if hit:
-                count += 1
+                row_hits += 1
+        hits[i] = 1 if row_hits else 0
+        count += row_hits
     return count
 
 
@@ -151,6 +173,7 @@ class TwoStageStressCriterion(FailureCriterion):
         self._mask = np.zeros(context.n_bonds, bool)
         #: candidate flags (uint8 per node) of the last step, for diagnostics
         self.candidates = np.zeros(context.n_nodes, np.uint8)
+        self._hits = np.zeros(context.n_nodes, np.uint8)  # rows with a marked bond, rewritten with the mask
 
     def propose(self, fields):
         st = fields.stencil
@@ -174,10 +197,11 @@ class TwoStageStressCriterion(FailureCriterion):
             fields.stress_valid,
             self.candidates,
             self._mask,
+            self._hits,
         )
         if not count:
             return None
-        ks = bonds_of(np.flatnonzero(self.candidates), fields.row_ptr)[0]  # marks lie in the candidates' rows
+        ks = bonds_of(np.flatnonzero(self._hits), fields.row_ptr)[0]  # the rows that hold a marked bond
         return ks[self._mask[ks]]
 
     def state(self):
