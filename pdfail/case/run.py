@@ -25,6 +25,7 @@ from ..errors import ConfigError, CriterionFault, UnstableError
 from ..interrupts import deferred
 from ..io.files import write_json, write_npz
 from ..io.provenance import config_hash, versions
+from ..solver import compile_ahead
 from ..solver.relaxation import LoadStep
 from ..solver.simulation import Simulation
 from .build import BuiltCase, build_case
@@ -142,6 +143,10 @@ class _CaseRun:
         """Open the history and take the first snapshot, or continue from the run folder's checkpoint
         (ConfigError when there is none or it is another case's)."""
         sim = self.sim
+        t0 = time.perf_counter()
+        ahead = compile_ahead.prepare(sim.kernel_calls())  # the step's kernels, on two cores when cold
+        ready = {"s": round(time.perf_counter() - t0, 3), "helper": ahead["helper"], "wait_s": ahead["wait_s"]}
+        self.manifest["kernels_ready"] = ready
         rec = None
         if restart:
             if self.out is None:
@@ -307,9 +312,17 @@ def run_case(
     ``restart``: continue from ``out``'s checkpoint instead of step 0 (see :func:`run_built`)."""
     if out is not None:
         prepare_output(out)
+    with compile_ahead.helper_ahead():  # a first run compiles on two cores (pdfail.solver.compile_ahead)
+        built = _build(cfg, out, file, extra_manifest)
+        kw: dict[str, Any] = {"progress": progress, "file": file, "extra_manifest": extra_manifest}
+        return run_built(built, out, restart=restart, on_record=on_record, **kw)
+
+
+def _build(cfg: CaseCfg, out: str | Path | None, file: str | None, extra_manifest: dict[str, Any] | None) -> BuiltCase:
+    """build_case; a failing plugin bind is kept in ``out`` (error.txt and a ``failed`` manifest), then raised."""
     try:
-        built = build_case(cfg, file=file)
-    except CriterionFault as fault:  # the plugin's bind failed: keep the error with the run
+        return build_case(cfg, file=file)
+    except CriterionFault as fault:
         if out is not None:
             resolved = cfg.model_dump(mode="json")
             write_bind_failure(
@@ -326,9 +339,6 @@ def run_case(
                 fault,
             )
         raise
-    return run_built(
-        built, out, progress=progress, file=file, extra_manifest=extra_manifest, restart=restart, on_record=on_record
-    )
 
 
 def _threads() -> int:

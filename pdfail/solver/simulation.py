@@ -65,6 +65,7 @@ class Simulation:
         self._bonds, self._tables, self._lps = model.bonds, model.tables, model.constants
         self._state = State(self.u[0], self.u[1], self.alive, self.p, self.q)
         self._allocate_fields(n, nb)
+        self._A = np.zeros(n)  # the each-pair-once dilatation's scratch sums (grid.dilatation_pairs)
         self.protected = None if protected is None else np.asarray(protected, bool)  # nodes whose bonds never break
         self.time = 0.0
         self.step_count = 0
@@ -119,46 +120,64 @@ class Simulation:
 
     # ------------------------------------------------------------------ physics
     def compute_forces(self) -> None:
-        """Dilatation (fused with F-bar and stress when needed), then pair forces (and stretch), then bond work.
+        """One force pass: the calls of :meth:`force_calls`, in order."""
+        for fn, args in self.force_calls():
+            fn(*args)
+
+    def force_calls(self) -> list[tuple[Callable[..., object], tuple]]:
+        """The calls of one force pass as (function, arguments): dilatation (fused with F-bar and stress when
+        needed), then force-state coefficients, pair forces (and stretch), then bond work.
 
         Nodes of intact runs take the structured-grid kernels: forces (and, without stress, the dilatation)
         each pair once unless the per-bond ``stretch`` field is wanted. All other nodes take the CSR kernels
-        (same sums, each pair from both ends)."""
+        (same sums, each pair from both ends). The list is built anew on each pass (the fast-path partition
+        changes as bonds break); :mod:`pdfail.solver.compile_ahead` reads it to compile the kernels before the
+        first step."""
         bonds, st, lps, state, shape = self._bonds, self._tables, self._lps, self._state, self._shape
         slow, runs = self.runs.slow, self.runs.tables
         stress = self._stress_out
         pairs = "stretch" not in self.needs
+        calls: list[tuple[Callable[..., object], tuple]] = []
         if self.stress is not None:
-            csr.dilatation_and_stress(slow, bonds, st, lps, state, shape, self.theta, stress)
+            calls.append((csr.dilatation_and_stress, (slow, bonds, st, lps, state, shape, self.theta, stress)))
         else:
-            csr.dilatation(slow, bonds, st, lps, state, self.theta)
+            calls.append((csr.dilatation, (slow, bonds, st, lps, state, self.theta)))
         if pairs and self.stress is None:  # with stress, H needs every bond anyway: the full run kernel is faster
-            A = self._pair_sum()
-            for parity in (0, 1):
-                grid.dilatation_pairs(parity, runs, st, state, A)
-            grid.finish_dilatation(runs, lps, A, self.theta)
+            A = self._A
+            calls.append((_zero, (A,)))
+            calls += [(grid.dilatation_pairs, (parity, runs, st, state, A)) for parity in (0, 1)]
+            calls.append((grid.finish_dilatation, (runs, lps, A, self.theta)))
         else:
-            grid.dilatation_runs(runs, st, lps, state, shape, self.theta, stress)
-        csr.force_state_coefficients(self.theta, lps, self.p, self.q)
+            calls.append((grid.dilatation_runs, (runs, st, lps, state, shape, self.theta, stress)))
+        calls.append((csr.force_state_coefficients, (self.theta, lps, self.p, self.q)))
         if pairs:  # run nodes accumulate, so start from zero; the CSR kernel then assigns its own nodes
-            self.f.fill(0.0)
-            self._extremes.fill(0.0)
-        csr.force(slow, bonds, st, lps, state, self.f, self.stretch, self._extremes)
+            calls += [(_zero, (self.f,)), (_zero, (self._extremes,))]
+        calls.append((csr.force, (slow, bonds, st, lps, state, self.f, self.stretch, self._extremes)))
         if pairs:
-            for parity in (0, 1):
-                grid.force_pairs(parity, runs, st, state, self.f, self._extremes)
+            calls += [(grid.force_pairs, (parity, runs, st, state, self.f, self._extremes)) for parity in (0, 1)]
         else:
-            grid.force_runs(runs, bonds, st, state, self.f, self.stretch, self._extremes)
+            calls.append((grid.force_runs, (runs, bonds, st, state, self.f, self.stretch, self._extremes)))
         if self.work is not None:
-            csr.accumulate_bond_work(bonds, st, lps, state, self._e_old, self._t_old, self.work)
+            calls.append((csr.accumulate_bond_work, (bonds, st, lps, state, self._e_old, self._t_old, self.work)))
+        return calls
 
-    def _pair_sum(self) -> np.ndarray:
-        """The zeroed scratch sum A of the each-pair-once dilatation (grid.dilatation_pairs)."""
-        if getattr(self, "_A", None) is None:
-            self._A = np.zeros(self.model.n_nodes)
-        else:
-            self._A.fill(0.0)
-        return self._A
+    def _integration_calls(self) -> list[tuple[Callable[..., object], tuple]]:
+        """The velocity-Verlet drift and kick of one step (paper eq. 9) as (function, arguments)."""
+        dt, inv_rho = self.dt, 1.0 / self.model.material.rho
+        ld = self.loading
+        return [
+            (integrate.verlet_drift, (self.u, self.v, self.a, dt)),
+            (integrate.verlet_kick, (self.v, self.a, self.f, ld.bx, ld.by, inv_rho, self.damping, dt)),
+        ]
+
+    def _damage_call(self, phi: np.ndarray) -> tuple[Callable[..., object], tuple]:
+        return bond_kernels.damage, (self._bonds, self._tables, self.alive, phi)
+
+    def kernel_calls(self) -> list[tuple[Callable[..., object], tuple]]:
+        """What a run calls on every step and snapshot: the force pass (:meth:`force_calls`), the integration
+        and the damage field; :func:`pdfail.solver.compile_ahead.prepare` compiles these before the first
+        step."""
+        return [*self.force_calls(), *self._integration_calls(), self._damage_call(np.empty(self.model.n_nodes))]
 
     def _accelerate(self) -> None:
         inv_rho = 1.0 / self.model.material.rho
@@ -209,11 +228,11 @@ class Simulation:
             self.ledger.begin(self)
         dt, t = self.dt, self.time
         self.loading.before_drift(t, dt, self.u, self.v, self.a)
-        integrate.verlet_drift(self.u, self.v, self.a, dt)
+        drift, kick = self._integration_calls()
+        drift[0](*drift[1])
         self.loading.update_loads(t + dt)
         self.compute_forces()
-        inv_rho = 1.0 / self.model.material.rho
-        integrate.verlet_kick(self.v, self.a, self.f, self.loading.bx, self.loading.by, inv_rho, self.damping, dt)
+        kick[0](*kick[1])
         self.time = t + dt
         self.step_count += 1
         self.loading.after_kick(self.time, dt, self.v, self.a)
@@ -345,7 +364,8 @@ class Simulation:
     # ------------------------------------------------------------------ derived quantities
     def damage(self) -> np.ndarray:
         phi = np.empty(self.model.n_nodes)
-        bond_kernels.damage(self._bonds, self._tables, self.alive, phi)
+        fn, args = self._damage_call(phi)
+        fn(*args)
         return phi
 
     def kinetic_energy(self) -> float:
@@ -365,6 +385,10 @@ class Simulation:
         valid = np.empty(n, np.uint8)
         csr.deformation_gradient(self._bonds, self._tables, self._state, RCOND_MIN, F, valid)
         return F, valid
+
+
+def _zero(a: np.ndarray) -> None:
+    a.fill(0.0)
 
 
 def steps_for(end_time: float, dt: float) -> int:
