@@ -186,11 +186,14 @@ def prepare(calls: list[tuple[Any, tuple]], *, helper: bool | None = None) -> di
     try:
         for fn, sig in mine:
             fn.compile(sig)
-    finally:
-        t1 = time.perf_counter()
+    except BaseException:  # a stop signal or a failure here: the helper's work is no longer wanted
         if proc is not None:
-            report["helper_exit"] = stop_helper(proc, HELPER_TIMEOUT_S)
-        report["wait_s"] = round(time.perf_counter() - t1, 3)  # for the helper, after this process's share
+            stop_helper(proc, 0.0)
+        raise
+    t1 = time.perf_counter()
+    if proc is not None:
+        report["helper_exit"] = stop_helper(proc, HELPER_TIMEOUT_S)  # a stop signal in the wait kills it too
+    report["wait_s"] = round(time.perf_counter() - t1, 3)  # for the helper, after this process's share
     for fn, sig in theirs:  # loads what the helper cached; compiles what it did not deliver
         fn.compile(sig)
     return report

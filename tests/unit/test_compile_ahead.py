@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -145,3 +146,38 @@ def test_cold_cache_helper_share_is_loaded_not_recompiled(tmp_path):
     assert report["helper"] and report["helper_exit"] == 0
     assert report["helper_loaded"] and all(n >= 1 for n in report["helper_loaded"])
     assert not any(report["here_loaded"])  # a cold cache: this process compiled its own share
+
+
+ORPHAN = textwrap.dedent(
+    """
+    import os, signal, sys
+    sys.path.insert(0, sys.argv[1])
+    from pdfail.solver import compile_ahead
+    from tests.helpers import plate, simulation
+    sim = simulation(plate(nx=24, ny=16))
+    proc = compile_ahead.start_helper()
+    theirs, _ = compile_ahead.split(compile_ahead.kernel_signatures(sim.kernel_calls()))
+    compile_ahead.send_work(proc, theirs)
+    print(proc.pid, flush=True)
+    os.kill(os.getpid(), signal.SIGKILL)
+    """
+)
+
+
+def _alive(pid):
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            return "\tZ" not in next(line for line in fh if line.startswith("State:"))
+    except (FileNotFoundError, StopIteration):
+        return False
+
+
+def test_helper_does_not_outlive_a_killed_parent():
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    out = subprocess.run([sys.executable, "-c", ORPHAN, root], capture_output=True, text=True, timeout=300)
+    assert out.returncode == -9, out.stderr[-2000:]
+    pid = int(out.stdout.split()[0])
+    deadline = time.monotonic() + 60
+    while _alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(pid)
