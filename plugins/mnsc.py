@@ -56,6 +56,16 @@ def _node_measure(rule, a, b, c, nu_zz):
     return math.sqrt(0.5 * ((s1 - s2) ** 2 + (s2 - s3) ** 2 + (s3 - s1) ** 2))
 
 
+def _read_only(a):
+    """``a``, or a read-only view of it: the solver hands criteria read-only fields, so one compiled
+    specialisation of the kernel serves a run and a direct call (a notebook, a test) alike."""
+    if not a.flags.writeable:
+        return a
+    v = a.view()
+    v.flags.writeable = False
+    return v
+
+
 @nb.njit(parallel=True, cache=True)
 def two_stage_kernel(
     rule,
@@ -178,23 +188,15 @@ class TwoStageStressCriterion(FailureCriterion):
     def propose(self, fields):
         st = fields.stencil
         sxx, syy, sxy = fields.stress
+        ins = (fields.row_ptr, fields.col, fields.sid, fields.alive, st.xi_x, st.xi_y, st.length, sxx, syy, sxy)
         count = two_stage_kernel(
             self.rule,
             self.mode,
             self.threshold,
             self.threshold_c,
             self.nu_zz,
-            fields.row_ptr,
-            fields.col,
-            fields.sid,
-            fields.alive,
-            st.xi_x,
-            st.xi_y,
-            st.length,
-            sxx,
-            syy,
-            sxy,
-            fields.stress_valid,
+            *(_read_only(a) for a in ins),
+            _read_only(fields.stress_valid),
             self.candidates,
             self._mask,
             self._hits,

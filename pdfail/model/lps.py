@@ -78,7 +78,7 @@ class Model:
         d, mat = self.disc, self.material
         c = bond_micromodulus(mat.E, d.thickness, d.horizon, mat.plane)
         out = np.empty(d.n_nodes)
-        family_sums.stable_dt_per_node(self.bonds, self.tables, c, mat.rho, out)
+        family_sums.stable_dt_per_node(self.bonds, self.tables, float(c), float(mat.rho), out)  # one specialisation
         return float(out.min())
 
 
