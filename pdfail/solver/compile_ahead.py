@@ -1,18 +1,22 @@
-"""Compile a run's kernels before the first step, on two cores when a first run has them.
+"""Compile a run's kernels before the first step, sharing the work with every other process that compiles them.
 
 A run's kernels are compiled the first time they are called and kept in numba's cache, so on a fresh install
-a first run waits for every compilation in turn, on one core. On such a run (no cache index for the
-fast-path force kernel yet) with another core free, :func:`helper_ahead` starts a helper process
-(``python -m pdfail.solver.compile_ahead``) while the model is set up; it imports numba and the kernels and
-waits. :func:`prepare` then takes the calls of one step (the force pass, the integration and the damage
-field: :meth:`pdfail.solver.simulation.Simulation.kernel_calls`), reads their argument types off the
-simulation's own arrays, hands the helper the largest compilations and a few more (:data:`HELPER_KERNELS`)
-and compiles the rest itself; the helper writes into numba's cache, which this process then loads.
-Whatever the helper did not deliver (it failed, was killed, or took longer than :data:`HELPER_TIMEOUT_S`) is
-compiled here as before, so the helper can only save time, never change a result.
+a first run waits for every compilation in turn, on one core. :func:`prepare` takes the calls of one step
+(the force pass, the integration and the damage field:
+:meth:`pdfail.solver.simulation.Simulation.kernel_calls`), reads their argument types off the simulation's
+own arrays, and compiles (or loads) each kernel under a per-kernel lock file next to numba's cache index. A
+kernel whose lock another process holds is left for later; when this process has gone through the list it
+waits for those locks and loads what the other process wrote into the cache. So every process that compiles
+the same kernels at the same time (the workers of a study, and the helper below) compiles each kernel once
+between them, and none waits while there is a kernel left that nobody has started.
 
-The helper gets its work as a pickle on stdin and exits when stdin closes, so it does not outlive this
-process; ``PDFAIL_COMPILE_AHEAD=0`` turns it off.
+On a first run (no cache index for the fast-path force kernel yet) with another core free,
+:func:`helper_ahead` starts a helper process (``python -m pdfail.solver.compile_ahead``) while the model is
+set up; it imports numba and the kernels and waits. :func:`prepare` hands it the same list, which it goes
+through from the end. Whatever the helper does not deliver (it failed, was killed, hangs on a lock for longer
+than :data:`LOCK_TIMEOUT_S`) is compiled here as before, so the helper can only save time, never change a
+result. The helper gets its work as a pickle on stdin and exits when stdin closes, so it does not outlive
+this process; ``PDFAIL_COMPILE_AHEAD=0`` turns it off (the locks stay).
 """
 
 from __future__ import annotations
@@ -27,21 +31,14 @@ import time
 from collections.abc import Iterator
 from typing import Any
 
-#: Kernels the helper compiles (module, name): the fast path's force kernels and full-family dilatation
-#: (with stress), the largest compilations, and the integration and damage kernels; this process compiles
-#: the rest of the force pass in about the same time (measured on the quickstart case).
-HELPER_KERNELS = frozenset(
-    {
-        ("pdfail.solver.kernels.grid", "force_pairs"),
-        ("pdfail.solver.kernels.grid", "force_runs"),
-        ("pdfail.solver.kernels.grid", "dilatation_runs"),
-        ("pdfail.solver.kernels.integrate", "verlet_drift"),
-        ("pdfail.solver.kernels.integrate", "verlet_kick"),
-        ("pdfail.solver.kernels.bonds", "damage"),
-    }
-)
-#: Longest wait for the helper (s); after it the helper is stopped and this process compiles its share.
-HELPER_TIMEOUT_S = 300.0
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: every process compiles what it needs, unlocked
+    fcntl = None  # type: ignore[assignment]
+
+#: Longest wait for another process's lock on a kernel (s); after it this process compiles the kernel itself.
+LOCK_TIMEOUT_S = 300.0
+POLL_S = 0.05
 ENV_SWITCH = "PDFAIL_COMPILE_AHEAD"
 
 
@@ -67,25 +64,64 @@ def _key(fn: Any) -> tuple[str, str]:
     return fn.py_func.__module__, fn.py_func.__name__
 
 
-def _cached(fn: Any, sig: tuple) -> bool:
-    """Whether numba's cache holds ``fn`` for ``sig`` (False when it cannot be read)."""
-    try:
-        return fn._cache.load_overload(sig, fn.targetctx) is not None
-    except Exception:  # noqa: BLE001 - private numba API: any failure only means "compile it here"
-        return False
-
-
-def _can_cache(fn: Any) -> bool:
+def _index_path(fn: Any) -> str | None:
+    """numba's cache index file of ``fn``, or None when it has no cache (private numba API)."""
     from numba.core.caching import NullCache
 
-    return not isinstance(getattr(fn, "_cache", None), NullCache) and getattr(fn, "_cache", None) is not None
+    cache = getattr(fn, "_cache", None)
+    if cache is None or isinstance(cache, NullCache):
+        return None
+    try:
+        return str(cache._cache_file._index_path)
+    except AttributeError:  # another numba: no locks, no helper
+        return None
 
 
-def split(sigs: list[tuple[Any, tuple]]) -> tuple[list[tuple[Any, tuple]], list[tuple[Any, tuple]]]:
-    """(helper's share, this process's share) of ``sigs``: the helper takes :data:`HELPER_KERNELS`."""
-    helper = [(fn, sig) for fn, sig in sigs if _key(fn) in HELPER_KERNELS]
-    here = [(fn, sig) for fn, sig in sigs if _key(fn) not in HELPER_KERNELS]
-    return helper, here
+@contextlib.contextmanager
+def compile_lock(fn: Any, wait: bool) -> Iterator[bool]:
+    """Hold ``fn``'s compile lock (one per function, as numba keeps one index per function): yields True, or
+    False when another process holds it and ``wait`` is False (or the wait timed out). Without a writable
+    cache there is nothing to share, and the block runs as if locked."""
+    index = _index_path(fn)
+    fd = None
+    if index is not None and fcntl is not None:
+        with contextlib.suppress(OSError):
+            fd = os.open(index + ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    if fd is None:
+        yield True
+        return
+    try:
+        deadline = time.monotonic() + LOCK_TIMEOUT_S
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                got = True
+                break
+            except BlockingIOError:
+                if not wait or time.monotonic() > deadline:
+                    got = False
+                    break
+                time.sleep(POLL_S)
+        yield got
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def compile_all(sigs: list[tuple[Any, tuple]], *, defer: bool = True) -> list[tuple[Any, tuple]]:
+    """Compile (or load) each (dispatcher, types) of ``sigs`` under its lock; a kernel another process is
+    compiling is left for the end (``defer``) or skipped. Returns the kernels left for the end."""
+    later = []
+    for fn, sig in sigs:
+        with compile_lock(fn, wait=False) as got:
+            if got:
+                fn.compile(sig)  # numba looks in its cache first: what another process wrote is loaded
+        if not got:
+            later.append((fn, sig))
+    if defer:
+        for fn, sig in later:
+            with compile_lock(fn, wait=True):
+                fn.compile(sig)
+    return later
 
 
 def _wanted() -> bool:
@@ -101,8 +137,8 @@ def _looks_cold() -> bool:
     try:
         from .kernels import grid
 
-        cache = grid.force_pairs._cache
-        return _can_cache(grid.force_pairs) and not os.path.exists(cache._cache_file._index_path)
+        index = _index_path(grid.force_pairs)
+        return index is not None and not os.path.exists(index)
     except Exception:  # noqa: BLE001 - private numba API: without it the helper is not started
         return False
 
@@ -167,35 +203,29 @@ def helper_ahead(enabled: bool = True) -> Iterator[None]:
 
 def prepare(calls: list[tuple[Any, tuple]], *, helper: bool | None = None) -> dict[str, Any]:
     """Compile (or load) every kernel of ``calls`` now. ``helper``: None uses the helper that
-    :func:`helper_ahead` started, if any; True starts one whenever its share is not empty (tests); False
-    never. Returns what happened: the number of kernels, whether a helper compiled its share, its exit code
-    and how long this process then waited for it (s)."""
+    :func:`helper_ahead` started, if any; True starts one (tests); False never. Returns what happened: the
+    number of kernels, whether a helper took part, its exit code (None: stopped), how many kernels this
+    process found locked by another and how long it then waited for them (s)."""
     sigs = kernel_signatures(calls)
-    theirs, mine = split(sigs)
     proc = _pending.pop() if _pending else None
     if helper is True and proc is None:
         proc = start_helper()
-    idle = helper is False or not theirs or (helper is None and all(_cached(fn, sig) for fn, sig in theirs))
-    if proc is not None and idle:
+    if helper is False and proc is not None:
         send_work(proc, [])
-        stop_helper(proc, HELPER_TIMEOUT_S)
+        stop_helper(proc, LOCK_TIMEOUT_S)
         proc = None
     report: dict[str, Any] = {"kernels": len(sigs), "helper": proc is not None, "helper_exit": None}
     if proc is not None:
-        send_work(proc, theirs)
+        send_work(proc, sigs[::-1])  # the helper starts from the end of the list
     try:
-        for fn, sig in mine:
-            fn.compile(sig)
-    except BaseException:  # a stop signal or a failure here: the helper's work is no longer wanted
+        later = compile_all(sigs, defer=False)
+        t1 = time.perf_counter()
+        compile_all(later)
+        report["locked"] = len(later)
+        report["wait_s"] = round(time.perf_counter() - t1, 3)
+    finally:  # everything is here now (or a stop signal came): what the helper still does is not needed
         if proc is not None:
-            stop_helper(proc, 0.0)
-        raise
-    t1 = time.perf_counter()
-    if proc is not None:
-        report["helper_exit"] = stop_helper(proc, HELPER_TIMEOUT_S)  # a stop signal in the wait kills it too
-    report["wait_s"] = round(time.perf_counter() - t1, 3)  # for the helper, after this process's share
-    for fn, sig in theirs:  # loads what the helper cached; compiles what it did not deliver
-        fn.compile(sig)
+            report["helper_exit"] = stop_helper(proc, 0.0)
     return report
 
 
@@ -209,7 +239,8 @@ def _watch_stdin() -> None:
 
 
 def _helper_main() -> int:
-    """The helper: read [(module, name, types)] from stdin, compile each into numba's cache."""
+    """The helper: read [(module, name, types)] from stdin, compile each into numba's cache (skipping those
+    another process is compiling)."""
     import importlib
     import signal
 
@@ -219,8 +250,7 @@ def _helper_main() -> int:
     size = int.from_bytes(raw, "little") if len(raw) == 8 else 0
     work = pickle.loads(sys.stdin.buffer.read(size)) if size else []
     threading.Thread(target=_watch_stdin, daemon=True).start()
-    for module, name, sig in work:
-        getattr(importlib.import_module(module), name).compile(sig)
+    compile_all([(getattr(importlib.import_module(m), name), sig) for m, name, sig in work], defer=False)
     return 0
 
 

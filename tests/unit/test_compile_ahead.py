@@ -1,6 +1,6 @@
-"""Compiling ahead (pdfail.solver.compile_ahead): the force pass's kernels are ready after prepare(), the
-helper's share is loaded from the cache it wrote, a failing or hanging helper costs nothing but time, and no
-helper outlives its run."""
+"""Compiling ahead (pdfail.solver.compile_ahead): a step's kernels are ready after prepare(), processes that
+compile the same kernels at once compile each one once between them, what the helper compiled is loaded
+from the cache, a failing or hanging helper costs nothing but time, and no helper outlives its run."""
 
 from __future__ import annotations
 
@@ -39,11 +39,9 @@ def test_prepare_leaves_every_force_kernel_compiled_for_its_arguments(needs):
     sim.step()
     sim.damage()
     assert {fn.py_func.__name__: len(fn.overloads) for fn, _ in sigs} == counts  # a step compiles none of them
-    helper, here = compile_ahead.split(sigs)
-    assert {fn.py_func.__name__ for fn, _ in helper} & {"force_pairs", "force_runs"}
     names = {fn.py_func.__name__ for fn, _ in sigs}
     assert names >= {"verlet_drift", "verlet_kick", "damage", "force_state_coefficients"}
-    assert len(helper) + len(here) == len(sigs)
+    assert names & {"force_pairs", "force_runs"}
 
 
 def test_force_pass_is_its_call_list():
@@ -61,7 +59,7 @@ def test_helper_runs_and_leaves_the_same_results(monkeypatch):
     monkeypatch.setattr(compile_ahead, "start_helper", lambda: started.append(real()) or started[-1])
     sim, ref = _sim({"node_stretch"}), _sim({"node_stretch"})
     report = compile_ahead.prepare(sim.kernel_calls(), helper=True)
-    assert report["helper"] and report["helper_exit"] == 0
+    assert report["helper"] and report["kernels"] >= 5
     assert started and started[0].poll() is not None  # gone once prepare returns
     sim.compute_forces()
     ref.compute_forces()
@@ -76,7 +74,7 @@ def test_failing_helper_only_costs_time(monkeypatch):
     monkeypatch.setattr(compile_ahead, "start_helper", _fake_helper("import sys; sys.exit(3)"))
     sim = _sim()
     report = compile_ahead.prepare(sim.kernel_calls(), helper=True)
-    assert report["helper_exit"] == 3
+    assert report["helper"] and report["helper_exit"] in (3, None)  # None: still starting when stopped
     for fn, sig in compile_ahead.kernel_signatures(sim.kernel_calls()):
         assert sig in fn.overloads
 
@@ -89,9 +87,8 @@ def test_hanging_helper_is_stopped(monkeypatch):
         return procs[-1]
 
     monkeypatch.setattr(compile_ahead, "start_helper", start)
-    monkeypatch.setattr(compile_ahead, "HELPER_TIMEOUT_S", 0.5)
     report = compile_ahead.prepare(_sim().kernel_calls(), helper=True)
-    assert report["helper_exit"] is None
+    assert report["helper_exit"] is None  # stopped once this process had every kernel
     assert procs[0].poll() is not None
 
 
@@ -125,27 +122,44 @@ COLD = textwrap.dedent(
     from pdfail.solver import compile_ahead
     from tests.helpers import plate, simulation
     sim = simulation(plate(nx=24, ny=16), extra_fields=frozenset({"node_stretch"}))
-    report = compile_ahead.prepare(sim.kernel_calls(), helper=True)
+    report = compile_ahead.prepare(sim.kernel_calls(), helper=sys.argv[2] == "helper")
     sigs = compile_ahead.kernel_signatures(sim.kernel_calls())
-    helper, here = compile_ahead.split(sigs)
-    report["helper_loaded"] = [fn.stats.cache_hits.get(sig, 0) for fn, sig in helper]
-    report["here_loaded"] = [fn.stats.cache_hits.get(sig, 0) for fn, sig in here]
+    report["compiled"] = {fn.py_func.__name__: fn.stats.cache_misses.get(sig, 0) for fn, sig in sigs}
+    report["loaded"] = {fn.py_func.__name__: fn.stats.cache_hits.get(sig, 0) for fn, sig in sigs}
     print(json.dumps(report))
     """
 )
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def test_cold_cache_helper_share_is_loaded_not_recompiled(tmp_path):
-    """With an empty numba cache, this process loads what the helper compiled and compiles the rest."""
+def _cold(tmp_path, *modes):
+    """Run COLD in one process per mode at once, on one empty numba cache; their reports."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
     env.pop(compile_ahead.ENV_SWITCH, None)
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    out = subprocess.run([sys.executable, "-c", COLD, root], env=env, capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr[-2000:]
-    report = json.loads(out.stdout.strip().splitlines()[-1])
-    assert report["helper"] and report["helper_exit"] == 0
-    assert report["helper_loaded"] and all(n >= 1 for n in report["helper_loaded"])
-    assert not any(report["here_loaded"])  # a cold cache: this process compiled its own share
+    procs = [
+        subprocess.Popen([sys.executable, "-c", COLD, ROOT, m], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        for m in modes
+    ]
+    outs = [p.communicate(timeout=600) for p in procs]
+    for p, (_, err) in zip(procs, outs, strict=True):
+        assert p.returncode == 0, err.decode()[-2000:]
+    return [json.loads(out.decode().strip().splitlines()[-1]) for out, _ in outs]
+
+
+def test_two_processes_on_a_cold_cache_compile_each_kernel_once(tmp_path):
+    """Two runs starting together (a study's workers) share the compilations through the locks."""
+    a, b = _cold(tmp_path, "alone", "alone")
+    assert a["compiled"].keys() == b["compiled"].keys()
+    for name in a["compiled"]:
+        assert a["compiled"][name] + b["compiled"][name] == 1, name  # once between them, then loaded
+
+
+def test_cold_cache_helper_compiles_part_of_the_list(tmp_path):
+    """With an empty cache the helper compiles kernels from the end of the list, which this process loads."""
+    (report,) = _cold(tmp_path, "helper")
+    assert report["helper"]
+    assert sum(report["loaded"].values()) >= 1
+    assert sum(report["compiled"].values()) + sum(report["loaded"].values()) == report["kernels"]
 
 
 ORPHAN = textwrap.dedent(
@@ -156,8 +170,7 @@ ORPHAN = textwrap.dedent(
     from tests.helpers import plate, simulation
     sim = simulation(plate(nx=24, ny=16))
     proc = compile_ahead.start_helper()
-    theirs, _ = compile_ahead.split(compile_ahead.kernel_signatures(sim.kernel_calls()))
-    compile_ahead.send_work(proc, theirs)
+    compile_ahead.send_work(proc, compile_ahead.kernel_signatures(sim.kernel_calls()))
     print(proc.pid, flush=True)
     os.kill(os.getpid(), signal.SIGKILL)
     """
@@ -173,8 +186,7 @@ def _alive(pid):
 
 
 def test_helper_does_not_outlive_a_killed_parent():
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    out = subprocess.run([sys.executable, "-c", ORPHAN, root], capture_output=True, text=True, timeout=300)
+    out = subprocess.run([sys.executable, "-c", ORPHAN, ROOT], capture_output=True, text=True, timeout=300)
     assert out.returncode == -9, out.stderr[-2000:]
     pid = int(out.stdout.split()[0])
     deadline = time.monotonic() + 60
