@@ -185,11 +185,11 @@ def stop_helper(proc: subprocess.Popen, timeout: float) -> int | None:
 
 
 @contextlib.contextmanager
-def helper_ahead(enabled: bool = True) -> Iterator[None]:
+def helper_ahead() -> Iterator[None]:
     """Around building and running a case: on a first run (no cache index yet) with a free core, start the
     helper at once, so that its start-up overlaps the model's set-up; :func:`prepare` hands it its work. A
     helper that is still there when the block ends (the case failed to build, a stop signal) is stopped."""
-    proc = start_helper() if enabled and _looks_cold() and _wanted() else None
+    proc = start_helper() if _looks_cold() and _wanted() else None
     if proc is not None:
         _pending.append(proc)
     try:
@@ -211,8 +211,7 @@ def prepare(calls: list[tuple[Any, tuple]], *, helper: bool | None = None) -> di
     if helper is True and proc is None:
         proc = start_helper()
     if helper is False and proc is not None:
-        send_work(proc, [])
-        stop_helper(proc, LOCK_TIMEOUT_S)
+        stop_helper(proc, 0.0)
         proc = None
     report: dict[str, Any] = {"kernels": len(sigs), "helper": proc is not None, "helper_exit": None}
     if proc is not None:
