@@ -143,7 +143,14 @@ def _looks_cold() -> bool:
         return False
 
 
-_pending: list[subprocess.Popen] = []  # the helper started by helper_ahead(), until prepare() hands it work
+_local = threading.local()  # per thread: a Dask worker runs several tasks at once, each with its own helper
+
+
+def _pending() -> list[subprocess.Popen]:
+    """This thread's helper started by :func:`helper_ahead`, until :func:`prepare` hands it work."""
+    if not hasattr(_local, "pending"):
+        _local.pending = []
+    return _local.pending
 
 
 def start_helper() -> subprocess.Popen:
@@ -191,13 +198,13 @@ def helper_ahead() -> Iterator[None]:
     helper that is still there when the block ends (the case failed to build, a stop signal) is stopped."""
     proc = start_helper() if _looks_cold() and _wanted() else None
     if proc is not None:
-        _pending.append(proc)
+        _pending().append(proc)
     try:
         yield
     finally:
         if proc is not None:
-            if proc in _pending:
-                _pending.remove(proc)
+            if proc in _pending():
+                _pending().remove(proc)
             stop_helper(proc, 0.0)
 
 
@@ -207,7 +214,7 @@ def prepare(calls: list[tuple[Any, tuple]], *, helper: bool | None = None) -> di
     number of kernels, whether a helper took part, its exit code (None: stopped), how many kernels this
     process found locked by another and how long it then waited for them (s)."""
     sigs = kernel_signatures(calls)
-    proc = _pending.pop() if _pending else None
+    proc = _pending().pop() if _pending() else None
     if helper is True and proc is None:
         proc = start_helper()
     if helper is False and proc is not None:

@@ -101,7 +101,24 @@ def test_helper_started_ahead_is_stopped_when_the_build_fails(monkeypatch):
     with pytest.raises(ValueError), compile_ahead.helper_ahead():
         raise ValueError("the case did not build")
     assert procs and procs[0].poll() is not None
-    assert not compile_ahead._pending
+    assert not compile_ahead._pending()
+
+
+def test_helper_started_ahead_belongs_to_its_thread(monkeypatch):
+    """Tasks running at once in one process (a Dask worker's threads) never take each other's helper."""
+    import threading
+
+    real = compile_ahead.start_helper
+    monkeypatch.setattr(compile_ahead, "_looks_cold", lambda: True)
+    monkeypatch.setattr(compile_ahead, "_wanted", lambda: True)
+    monkeypatch.setattr(compile_ahead, "start_helper", real)
+    seen = []
+    with compile_ahead.helper_ahead():
+        assert len(compile_ahead._pending()) == 1
+        t = threading.Thread(target=lambda: seen.append(len(compile_ahead._pending())))
+        t.start()
+        t.join()
+    assert seen == [0]
 
 
 def test_helper_exits_when_its_parent_closes_the_pipe():
