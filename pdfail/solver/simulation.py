@@ -18,12 +18,13 @@ from ..criteria.containment import call_bind, call_propose
 from ..criteria.interface import CriterionContext, FailureCriterion, Fields
 from ..errors import UnstableError
 from ..model.lps import RCOND_MIN, Model
+from . import step_calls
 from .fast_path import Runs
-from .kernels import bonds as bond_kernels
-from .kernels import csr, grid, integrate
+from .kernels import csr
 from .kernels.arguments import ShapeTensors, State
 from .loading import Loading
 from .observables import EnergyLedger
+from .step_calls import Call
 
 
 class Simulation:
@@ -125,60 +126,13 @@ class Simulation:
         for fn, args in self.force_calls():
             fn(*args)
 
-    def force_calls(self) -> list[tuple[Callable[..., object], tuple]]:
-        """The calls of one force pass as (function, arguments): dilatation (fused with F-bar and stress when
-        needed), then force-state coefficients, pair forces (and stretch), then bond work.
+    def force_calls(self) -> list[Call]:
+        """The calls of one force pass (:func:`pdfail.solver.step_calls.force_calls`)."""
+        return step_calls.force_calls(self)
 
-        Nodes of intact runs take the structured-grid kernels: forces (and, without stress, the dilatation)
-        each pair once unless the per-bond ``stretch`` field is wanted. All other nodes take the CSR kernels
-        (same sums, each pair from both ends). The list is built anew on each pass (the fast-path partition
-        changes as bonds break); :mod:`pdfail.solver.compile_ahead` reads it to compile the kernels before the
-        first step."""
-        bonds, st, lps, state, shape = self._bonds, self._tables, self._lps, self._state, self._shape
-        slow, runs = self.runs.slow, self.runs.tables
-        stress = self._stress_out
-        pairs = "stretch" not in self.needs
-        calls: list[tuple[Callable[..., object], tuple]] = []
-        if self.stress is not None:
-            calls.append((csr.dilatation_and_stress, (slow, bonds, st, lps, state, shape, self.theta, stress)))
-        else:
-            calls.append((csr.dilatation, (slow, bonds, st, lps, state, self.theta)))
-        if pairs and self.stress is None:  # with stress, H needs every bond anyway: the full run kernel is faster
-            A = self._A
-            calls.append((_zero, (A,)))
-            calls += [(grid.dilatation_pairs, (parity, runs, st, state, A)) for parity in (0, 1)]
-            calls.append((grid.finish_dilatation, (runs, lps, A, self.theta)))
-        else:
-            calls.append((grid.dilatation_runs, (runs, st, lps, state, shape, self.theta, stress)))
-        calls.append((csr.force_state_coefficients, (self.theta, lps, self.p, self.q)))
-        if pairs:  # run nodes accumulate, so start from zero; the CSR kernel then assigns its own nodes
-            calls += [(_zero, (self.f,)), (_zero, (self._extremes,))]
-        calls.append((csr.force, (slow, bonds, st, lps, state, self.f, self.stretch, self._extremes)))
-        if pairs:
-            calls += [(grid.force_pairs, (parity, runs, st, state, self.f, self._extremes)) for parity in (0, 1)]
-        else:
-            calls.append((grid.force_runs, (runs, bonds, st, state, self.f, self.stretch, self._extremes)))
-        if self.work is not None:
-            calls.append((csr.accumulate_bond_work, (bonds, st, lps, state, self._e_old, self._t_old, self.work)))
-        return calls
-
-    def _integration_calls(self) -> list[tuple[Callable[..., object], tuple]]:
-        """The velocity-Verlet drift and kick of one step (paper eq. 9) as (function, arguments)."""
-        dt, inv_rho = self.dt, 1.0 / self.model.material.rho
-        ld = self.loading
-        return [
-            (integrate.verlet_drift, (self.u, self.v, self.a, dt)),
-            (integrate.verlet_kick, (self.v, self.a, self.f, ld.bx, ld.by, inv_rho, self.damping, dt)),
-        ]
-
-    def _damage_call(self, phi: np.ndarray) -> tuple[Callable[..., object], tuple]:
-        return bond_kernels.damage, (self._bonds, self._tables, self.alive, phi)
-
-    def kernel_calls(self) -> list[tuple[Callable[..., object], tuple]]:
-        """What a run calls on every step and snapshot: the force pass (:meth:`force_calls`), the integration
-        and the damage field; :func:`pdfail.solver.compile_ahead.prepare` compiles these before the first
-        step."""
-        return [*self.force_calls(), *self._integration_calls(), self._damage_call(np.empty(self.model.n_nodes))]
+    def kernel_calls(self) -> list[Call]:
+        """The compiled calls of a step and snapshot (:func:`pdfail.solver.step_calls.kernel_calls`)."""
+        return step_calls.kernel_calls(self)
 
     def _accelerate(self) -> None:
         inv_rho = 1.0 / self.model.material.rho
@@ -218,7 +172,8 @@ class Simulation:
         offsets = np.zeros(len(nodes) + 1, np.int64)
         np.cumsum(row_ptr[nodes + 1] - row_ptr[nodes], out=offsets[1:])
         values = np.empty(offsets[-1])
-        bond_kernels.row_stretch(nodes, offsets, self._bonds, self._tables, self._state, values)
+        fn, args = step_calls.row_stretch_call(self, nodes, offsets, values)
+        fn(*args)
         return offsets, values
 
     def step(self) -> None:
@@ -229,7 +184,7 @@ class Simulation:
             self.ledger.begin(self)
         dt, t = self.dt, self.time
         self.loading.before_drift(t, dt, self.u, self.v, self.a)
-        drift, kick = self._integration_calls()
+        drift, kick = step_calls.integration_calls(self)
         drift[0](*drift[1])
         self.loading.update_loads(t + dt)
         self.compute_forces()
@@ -266,7 +221,8 @@ class Simulation:
         if len(ks):
             ends = np.unique(np.concatenate([src, d.col[ks]]))  # K and the fast path change only here
             before = self.ledger.before_break(self, ends) if self.ledger is not None else None
-            self.broken_pairs += bond_kernels.break_bonds(self._bonds, self.alive, ks)
+            fn, args = step_calls.break_call(self, ks)
+            self.broken_pairs += int(fn(*args))  # type: ignore[call-overload]
             if self.ledger is not None:
                 self.ledger.after_break(self, ends, before)
             self.runs.bonds_changed(ends)
@@ -365,7 +321,7 @@ class Simulation:
     # ------------------------------------------------------------------ derived quantities
     def damage(self) -> np.ndarray:
         phi = np.empty(self.model.n_nodes)
-        fn, args = self._damage_call(phi)
+        fn, args = step_calls.damage_call(self, phi)
         fn(*args)
         return phi
 
@@ -386,10 +342,6 @@ class Simulation:
         valid = np.empty(n, np.uint8)
         csr.deformation_gradient(self._bonds, self._tables, self._state, RCOND_MIN, F, valid)
         return F, valid
-
-
-def _zero(a: np.ndarray) -> None:
-    a.fill(0.0)
 
 
 def steps_for(end_time: float, dt: float) -> int:

@@ -38,9 +38,12 @@ def test_prepare_leaves_every_force_kernel_compiled_for_its_arguments(needs):
     counts = {fn.py_func.__name__: len(fn.overloads) for fn, _ in sigs}
     sim.step()
     sim.damage()
+    sim._apply(np.array([0, 5], np.int64))  # what a criterion's proposal leads to
+    if "node_stretch" in needs:
+        sim.row_stretch(np.flatnonzero(np.ones(8, bool)))
     assert {fn.py_func.__name__: len(fn.overloads) for fn, _ in sigs} == counts  # a step compiles none of them
     names = {fn.py_func.__name__ for fn, _ in sigs}
-    assert names >= {"verlet_drift", "verlet_kick", "damage", "force_state_coefficients"}
+    assert names >= {"verlet_drift", "verlet_kick", "damage", "force_state_coefficients", "break_bonds"}
     assert names & {"force_pairs", "force_runs"}
 
 
