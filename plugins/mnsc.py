@@ -27,6 +27,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from pdfail import FailureCriterion, Flag, PdfailError, PositiveFinite, hookimpl
+from pdfail.criteria.containment import readonly
 from pdfail.model.bond_index import bonds_of
 
 # node tests / bond rules understood by the kernel
@@ -54,16 +55,6 @@ def _node_measure(rule, a, b, c, nu_zz):
     if rule == RULE_TRESCA:
         return 0.5 * max(abs(s1 - s2), abs(s1 - s3), abs(s2 - s3))
     return math.sqrt(0.5 * ((s1 - s2) ** 2 + (s2 - s3) ** 2 + (s3 - s1) ** 2))
-
-
-def _read_only(a):
-    """``a``, or a read-only view of it: the solver hands criteria read-only fields, so one compiled
-    specialisation of the kernel serves a run and a direct call (a notebook, a test) alike."""
-    if not a.flags.writeable:
-        return a
-    v = a.view()
-    v.flags.writeable = False
-    return v
 
 
 @nb.njit(parallel=True, cache=True)
@@ -188,6 +179,7 @@ class TwoStageStressCriterion(FailureCriterion):
     def propose(self, fields):
         st = fields.stencil
         sxx, syy, sxy = fields.stress
+        # read-only views, as the solver passes them: one compiled kernel serves a run and a direct call alike
         ins = (fields.row_ptr, fields.col, fields.sid, fields.alive, st.xi_x, st.xi_y, st.length, sxx, syy, sxy)
         count = two_stage_kernel(
             self.rule,
@@ -195,8 +187,8 @@ class TwoStageStressCriterion(FailureCriterion):
             self.threshold,
             self.threshold_c,
             self.nu_zz,
-            *(_read_only(a) for a in ins),
-            _read_only(fields.stress_valid),
+            *(readonly(a) for a in ins),
+            readonly(fields.stress_valid),
             self.candidates,
             self._mask,
             self._hits,

@@ -66,8 +66,9 @@ class Simulation:
         self._bonds, self._tables, self._lps = model.bonds, model.tables, model.constants
         self._state = State(self.u[0], self.u[1], self.alive, self.p, self.q)
         self._allocate_fields(n, nb)
-        pair_dilatation = "stretch" not in self.needs and self.stress is None
-        self._A = np.zeros(n if pair_dilatation else 1)  # the each-pair-once dilatation's sums (force_calls)
+        # the each-pair-once dilatation (without stress or per-bond stretch) and its sums (step_calls.force_calls)
+        self.pair_dilatation = "stretch" not in self.needs and self.stress is None
+        self._A = np.zeros(n if self.pair_dilatation else 1)
         self.protected = None if protected is None else np.asarray(protected, bool)  # nodes whose bonds never break
         self.time = 0.0
         self.step_count = 0

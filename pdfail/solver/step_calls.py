@@ -43,7 +43,7 @@ def force_calls(sim: Simulation) -> list[Call]:
         calls.append((csr.dilatation_and_stress, (slow, bonds, st, lps, state, shape, sim.theta, stress)))
     else:
         calls.append((csr.dilatation, (slow, bonds, st, lps, state, sim.theta)))
-    if pairs and sim.stress is None:  # with stress, H needs every bond anyway: the full run kernel is faster
+    if sim.pair_dilatation:  # with stress, H needs every bond anyway: the full run kernel is faster
         A = sim._A
         calls.append((_zero, (A,)))
         calls += [(grid.dilatation_pairs, (parity, runs, st, state, A)) for parity in (0, 1)]
