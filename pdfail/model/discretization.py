@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -164,60 +163,64 @@ def build_families(x: np.ndarray, grid: np.ndarray, stencil: Stencil, dx: float,
     return row_ptr, col, sid
 
 
-@nb.njit(cache=True, inline="always")
+CUT_CHUNK = 16_384  # nodes per chunk of the pre-crack cut
+
+
 def _orient(ax, ay, bx, by, cx, cy, tol):
+    """Side of c relative to a->b: 1 (left), -1 (right), 0 (within ``tol`` of the line); arrays broadcast."""
     v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-    if v > tol:
-        return 1
-    if v < -tol:
-        return -1
-    return 0
+    return np.where(v > tol, 1, np.where(v < -tol, -1, 0))
 
 
-@nb.njit(cache=True, inline="always")
 def _on_segment(ax, ay, bx, by, cx, cy, tol):
-    """c collinear with a-b lies within the box of a-b."""
-    return (min(ax, bx) - tol <= cx <= max(ax, bx) + tol) and (min(ay, by) - tol <= cy <= max(ay, by) + tol)
+    """c collinear with a-b lies within the box of a-b (tolerance ``tol``)."""
+    x_in = (np.minimum(ax, bx) - tol <= cx) & (cx <= np.maximum(ax, bx) + tol)
+    return x_in & (np.minimum(ay, by) - tol <= cy) & (cy <= np.maximum(ay, by) + tol)
 
 
-@nb.njit(cache=True)
 def segments_intersect(px, py, qx, qy, ax, ay, bx, by, tol):
-    """Closed-segment intersection test [p,q] vs [a,b]; touching counts (tolerance ``tol`` in m and m^2)."""
+    """Closed-segment intersection test [p,q] vs [a,b], elementwise over arrays of p, q; touching counts
+    (tolerance ``tol`` in m and m^2): the orientation test with its collinear cases."""
     ltol = tol * tol
     o1 = _orient(px, py, qx, qy, ax, ay, ltol)
     o2 = _orient(px, py, qx, qy, bx, by, ltol)
     o3 = _orient(ax, ay, bx, by, px, py, ltol)
     o4 = _orient(ax, ay, bx, by, qx, qy, ltol)
-    if o1 != o2 and o3 != o4:
-        return True
-    if o1 == 0 and _on_segment(px, py, qx, qy, ax, ay, tol):
-        return True
-    if o2 == 0 and _on_segment(px, py, qx, qy, bx, by, tol):
-        return True
-    if o3 == 0 and _on_segment(ax, ay, bx, by, px, py, tol):
-        return True
-    return o4 == 0 and _on_segment(ax, ay, bx, by, qx, qy, tol)
+    hit = (o1 != o2) & (o3 != o4)
+    hit |= (o1 == 0) & _on_segment(px, py, qx, qy, ax, ay, tol)
+    hit |= (o2 == 0) & _on_segment(px, py, qx, qy, bx, by, tol)
+    hit |= (o3 == 0) & _on_segment(ax, ay, bx, by, px, py, tol)
+    return hit | ((o4 == 0) & _on_segment(ax, ay, bx, by, qx, qy, tol))
 
 
-@nb.njit(cache=True)  # set-up, serial: a parallel loop compiled 2.6 times as long (docs/performance.md)
-def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol):
-    n = len(xs)
-    cut = np.zeros(n, np.int64)
-    lox, hix = min(ax, bx) - reach, max(ax, bx) + reach
-    loy, hiy = min(ay, by) - reach, max(ay, by) + reach
-    for i in range(n):
-        if xs[i] < lox or xs[i] > hix or ys[i] < loy or ys[i] > hiy:
-            continue
-        for k in range(row_ptr[i], row_ptr[i + 1]):
-            j = np.int64(col[k])
-            ii = np.int64(i)
-            lo = min(ii, j)  # same arithmetic for both directions of a pair
-            hi = max(ii, j)
-            if segments_intersect(xs[lo], ys[lo], xs[hi], ys[hi], ax, ay, bx, by, tol):
-                if alive[k]:
-                    cut[i] += 1
-                alive[k] = 0
-    return cut.sum()
+def _distance_sq(px, py, ax, ay, bx, by):
+    """Squared distance of the points p to the segment [a, b]."""
+    dx, dy = bx - ax, by - ay
+    ll = dx * dx + dy * dy
+    t = np.clip(((px - ax) * dx + (py - ay) * dy) / ll, 0.0, 1.0) if ll > 0 else 0.0
+    return (px - ax - t * dx) ** 2 + (py - ay - t * dy) ** 2
+
+
+def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol) -> int:
+    """Set alive = 0 on every bond that crosses the segment [a, b]; returns how many were alive. Only the
+    rows of nodes within ``reach`` (the longest bond and more) of the segment are tested, in chunks of
+    :data:`CUT_CHUNK` nodes (bounded temporaries). numpy, not a compiled loop: a first run is spared the
+    loop's compilation (docs/performance.md, Cold start)."""
+    box = (xs >= min(ax, bx) - reach) & (xs <= max(ax, bx) + reach)
+    box = np.flatnonzero(box & (ys >= min(ay, by) - reach) & (ys <= max(ay, by) + reach))
+    near_nodes = box[_distance_sq(xs[box], ys[box], ax, ay, bx, by) <= reach * reach]
+    cut = 0
+    for c in range(0, len(near_nodes), CUT_CHUNK):
+        nodes = near_nodes[c : c + CUT_CHUNK]
+        counts = row_ptr[nodes + 1] - row_ptr[nodes]
+        i = np.repeat(nodes, counts)
+        k = np.arange(len(i)) + np.repeat(row_ptr[nodes] - (np.cumsum(counts) - counts), counts)
+        j = col[k].astype(np.int64)
+        lo, hi = np.minimum(i, j), np.maximum(i, j)  # the same arithmetic for both directions of a pair
+        hit = k[segments_intersect(xs[lo], ys[lo], xs[hi], ys[hi], ax, ay, bx, by, tol)]
+        cut += int(np.count_nonzero(alive[hit]))
+        alive[hit] = 0
+    return cut
 
 
 def cut_precracks(disc: Discretization, cracks: list[Segment]) -> int:

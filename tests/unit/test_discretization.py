@@ -4,6 +4,7 @@ import pytest
 import shapely
 from scipy.spatial.distance import cdist
 
+from pdfail.model import discretization
 from pdfail.model.bond_index import bonds_of, source_nodes
 from pdfail.model.discretization import discretize, make_stencil
 from pdfail.model.geometry import Circle, Difference, HalfDisc, Rectangle, Segment, nearest_mask
@@ -83,3 +84,12 @@ def test_bonds_of_matches_csr_rows():
     k, src = bonds_of(nodes, d.row_ptr)
     want = np.concatenate([np.arange(d.row_ptr[i], d.row_ptr[i + 1]) for i in nodes])
     assert np.array_equal(k, want) and np.array_equal(src, source_nodes(d.row_ptr)[want])
+
+
+def test_precrack_cut_in_small_chunks_cuts_the_same_bonds(monkeypatch):
+    crack = Segment(0.0052, 0.0101, 0.0148, 0.0167)
+    whole = discretize(Rectangle(0, 0, 0.02, 0.02), 1e-3, 3e-3, 1e-3, cracks=[crack])
+    monkeypatch.setattr(discretization, "CUT_CHUNK", 7)  # many chunks, rows split at chunk ends
+    chunked = discretize(Rectangle(0, 0, 0.02, 0.02), 1e-3, 3e-3, 1e-3, cracks=[crack])
+    assert (whole.alive0 == 0).sum() > 0
+    assert np.array_equal(whole.alive0, chunked.alive0)
