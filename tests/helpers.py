@@ -52,3 +52,15 @@ def as_mask(proposal, n_bonds):
     mask = np.zeros(n_bonds, bool)
     mask[proposal] = True
     return mask
+
+
+def study_script(name):
+    """The module of ``studies/scripts/<name>.py`` (the scripts are not a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "studies" / "scripts" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod

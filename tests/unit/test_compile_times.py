@@ -3,21 +3,15 @@ outermost compilation (a kernel's helpers count in its own time), and a bad case
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numba as nb
 import numpy as np
 from numba.core import event
 
-ROOT = Path(__file__).resolve().parents[2]
+from tests.helpers import study_script
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("compile_times", ROOT / "studies" / "scripts" / "compile_times.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return study_script("compile_times")
 
 
 def test_one_row_per_outermost_compilation_with_its_helpers_inside():

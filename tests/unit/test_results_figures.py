@@ -2,18 +2,16 @@
 documented command (studies/scripts/results_figures.py copies exactly these from the two studies' folders)."""
 from __future__ import annotations
 
-import importlib.util
 import re
 from pathlib import Path
+
+from tests.helpers import study_script
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("results_figures", ROOT / "studies" / "scripts" / "results_figures.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return study_script("results_figures")
 
 
 def test_every_figure_of_the_atlas_is_committed_small_and_made_by_the_script():
