@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..errors import PdfailError
+from .bond_index import bonds_of
 from .geometry import Segment, Shape
 
 INFLUENCES = ("one", "inverse_length")
@@ -211,10 +212,7 @@ def _cut_bonds(xs, ys, row_ptr, col, alive, ax, ay, bx, by, reach, tol) -> int:
     near_nodes = box[_distance_sq(xs[box], ys[box], ax, ay, bx, by) <= reach * reach]
     cut = 0
     for c in range(0, len(near_nodes), CUT_CHUNK):
-        nodes = near_nodes[c : c + CUT_CHUNK]
-        counts = row_ptr[nodes + 1] - row_ptr[nodes]
-        i = np.repeat(nodes, counts)
-        k = np.arange(len(i)) + np.repeat(row_ptr[nodes] - (np.cumsum(counts) - counts), counts)
+        k, i = bonds_of(near_nodes[c : c + CUT_CHUNK], row_ptr)
         j = col[k].astype(np.int64)
         lo, hi = np.minimum(i, j), np.maximum(i, j)  # the same arithmetic for both directions of a pair
         hit = k[segments_intersect(xs[lo], ys[lo], xs[hi], ys[hi], ax, ay, bx, by, tol)]
