@@ -89,7 +89,7 @@ def test_bonds_of_matches_csr_rows():
 def test_precrack_cut_in_small_chunks_cuts_the_same_bonds(monkeypatch):
     crack = Segment(0.0052, 0.0101, 0.0148, 0.0167)
     whole = discretize(Rectangle(0, 0, 0.02, 0.02), 1e-3, 3e-3, 1e-3, cracks=[crack])
-    monkeypatch.setattr(discretization, "CUT_CHUNK", 7)  # many chunks, rows split at chunk ends
+    monkeypatch.setattr(discretization, "CUT_CHUNK", 7)  # many chunks of 7 near nodes (their whole rows) each
     chunked = discretize(Rectangle(0, 0, 0.02, 0.02), 1e-3, 3e-3, 1e-3, cracks=[crack])
     assert (whole.alive0 == 0).sum() > 0
     assert np.array_equal(whole.alive0, chunked.alive0)
