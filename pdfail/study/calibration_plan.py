@@ -116,9 +116,14 @@ def _check_labels(study: Study, cal, where: str, crits: list, registry: Any) -> 
 
 
 def specimen_of(study: Study, case_label: str) -> str:
-    """The study case a run's case label belongs to (a rotated copy belongs to its unrotated specimen)."""
+    """The study case a run's case label belongs to (a rotated copy belongs to its unrotated specimen, a band
+    member to its nominal case's specimen: it runs with the nominal case's fitted strength)."""
     sc = study.cases.get(case_label)
-    return (sc.specimen or case_label) if sc is not None else case_label
+    if sc is None:
+        return case_label
+    if sc.band_of:
+        return specimen_of(study, sc.band_of)
+    return sc.specimen or case_label
 
 
 def case_calibration(study: Study) -> dict[str, int]:

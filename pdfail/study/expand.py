@@ -190,6 +190,8 @@ def band_members(sc: StudyCase, band: BandCfg, file: str) -> list[StudyCase]:
         if solver == sc.cfg.solver:
             continue
         data = {**sc.cfg.model_dump(mode="json"), "solver": solver.model_dump(mode="json")}
+        if solver.type != "explicit":
+            data["damping"] = 0.0  # the explicit solver's mass damping: another solver chooses its own
         try:
             cfg = CaseCfg.model_validate(data)
             check_solver(cfg, file=sc.file)

@@ -67,6 +67,39 @@ def test_a_member_the_case_cannot_take_is_an_error_naming_the_band(tmp_path):
     assert ": band.solvers.0: " in str(err.value) and "tiny_plate" in str(err.value)
 
 
+def test_a_member_of_a_calibrated_case_runs_with_the_nominal_cases_fit(tmp_path):
+    """Band members need no calibration entry of their own: each runs with the strength fitted for its nominal
+    case at the comparison resolution (a member perturbs the discretisation, not the material)."""
+    from pdfail.study.calibration import CALIBRATION_COLUMNS, apply_calibration
+    from pdfail.study.calibration_plan import specimen_of
+
+    cal = {"case": {"file": "case.yaml"}, "observable": "peak_force", "load": {"set": "top", "component": "y"},
+           "target": {"value": 1.5, "unit": "kN", "source": "test target"}}
+    band = {"rotations_deg": [0, 15], "jitter": {"seeds": [1]}}
+    data = study_dict(band=band, sweeps=[], calibrate=cal, criteria=[{"name": "critical_stretch", "label": "cs"}])
+    study = expand_study(write_study(tmp_path, data))
+    assert [specimen_of(study, c) for c in study.cases] == ["tiny_plate"] * 3
+    assert len(study.calibration) == 1  # one fit: the members add runs, not fits
+    (job,) = study.calibration
+    fit = {"calibration_case": job.case_name, "criterion": "cs", "horizon_mm": 4.0, "m": 3.0, "strength": "s0",
+           "value": 0.0042, "converged": True}
+    fit = {c: fit.get(c, 0) for c in CALIBRATION_COLUMNS}
+    runs = apply_calibration(study, [fit]).runs
+    assert len(runs) == 3 and all(r.cfg.criterion.params["s0"] == pytest.approx(0.0042) for r in runs)
+
+
+def test_a_solver_member_leaves_the_explicit_damping_behind(tmp_path):
+    """A quasi-static case damped for the explicit solver still gets its adr member: the mass damping belongs to
+    the explicit solver (the adr solver refuses one), everything else stays the case's."""
+    case = copy.deepcopy(CASE)
+    case["damping"] = 2000.0
+    band = {"rotations_deg": [0], "jitter": None, "solvers": [{"type": "adr", "load_steps": 4}]}
+    study = expand_study(write_study(tmp_path, study_dict(band=band, sweeps=[]), case))
+    adr = study.cases["tiny_plate+adr"].cfg
+    assert adr.solver.type == "adr" and adr.damping == 0.0 and study.cases["tiny_plate"].cfg.damping == 2000.0
+    assert adr.boundary_conditions == study.cases["tiny_plate"].cfg.boundary_conditions
+
+
 # ---------------------------------------------------------------- statistics and verdict
 def rows(spec):
     """Summary rows from (case, band_of, band_member, label, rotation_deg, status, metrics)."""
