@@ -5,6 +5,7 @@ Expansion into runs (case files resolved, criteria checked) is :mod:`pdfail.stud
 
 from __future__ import annotations
 
+import itertools
 from typing import Annotated, Any, Literal
 
 from pydantic import Discriminator, Field, Tag, field_validator, model_validator
@@ -131,6 +132,32 @@ class MSweep(Strict):
     horizon: PositiveFinite | None = Field(None, description="fixed delta, m (default: the case's)")
 
 
+#: Fewest levels of a delta_m sweep: three give an observed order of convergence.
+MIN_DELTA_M_LEVELS = 3
+
+
+class DeltaMSweep(Strict):
+    """Refinement of delta and m together: dx = delta / m falls from level to level (docs/metrics.md)."""
+
+    type: Literal["delta_m"] = Field(description="sweep kind")
+    levels: list[tuple[PositiveFinite, PositiveFinite]] = Field(
+        description="[delta (m), m] per level, coarse to fine: at least 3, delta strictly falling, m strictly rising",
+        json_schema_extra={"minItems": MIN_DELTA_M_LEVELS},
+    )
+
+    @field_validator("levels")
+    @classmethod
+    def _refining(cls, v: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        if len(v) < MIN_DELTA_M_LEVELS:
+            raise ValueError(f"give at least {MIN_DELTA_M_LEVELS} levels (an observed order needs three), not {len(v)}")
+        for k, ((h0, m0), (h1, m1)) in enumerate(itertools.pairwise(v), start=1):
+            if not h1 < h0:
+                raise ValueError(f"delta must fall strictly from level to level (levels.{k}: {h1:g} m after {h0:g} m)")
+            if not m1 > m0:
+                raise ValueError(f"m must rise strictly from level to level (levels.{k}: {m1:g} after {m0:g})")
+        return v
+
+
 class ResolutionPoint(Strict):
     """One (delta, m) pair."""
 
@@ -164,7 +191,7 @@ class RotationSweep(Strict):
         return v
 
 
-SweepCfg = Annotated[DeltaSweep | MSweep | ExplicitSweep | RotationSweep, Field(discriminator="type")]
+SweepCfg = Annotated[DeltaSweep | MSweep | DeltaMSweep | ExplicitSweep | RotationSweep, Field(discriminator="type")]
 CaseEntry.model_rebuild()
 
 

@@ -37,6 +37,8 @@ def _points(sweeps: list, base: tuple[float, float], include_base: bool) -> list
             pts += [(h, s.m or base[1], "delta") for h in hs]
         elif s.type == "m":
             pts += [(s.horizon or base[0], m, "m") for m in s.m]
+        elif s.type == "delta_m":
+            pts += [(h, m, "delta_m") for h, m in s.levels]
         else:
             pts += [(p.horizon, p.m, "explicit") for p in s.points]
     merged: dict[tuple[float, float], tuple[float, float, list[str]]] = {}
@@ -292,6 +294,9 @@ def expand_study(path: str | Path, criteria: list[str] | None = None) -> Study:
             entry.analysis_time,
         )
         resolution = [s for s in sweeps if s.type != "rotation"]
+        dm = [k for k, s in enumerate(sweeps) if s.type == "delta_m"]
+        if len(dm) > 1:  # the sweep is the refinement family (convergence.csv): one per case
+            raise ConfigError("give at most one delta_m sweep per case", file=file, field=f"{where}.{dm[1]}")
         points = _points(resolution, base.base, cfg.base_resolution)
         members = band_members(base, cfg.band, file) if cfg.band is not None else []
         for sc in [*_rotations(base, sweeps, file, where), *members]:
