@@ -173,3 +173,57 @@ def verdict_frame(bands: pd.DataFrame) -> pd.DataFrame:
                 }
             )
     return pd.DataFrame(out, columns=list(VERDICT_COLUMNS))
+
+
+#: Columns of a family verdict (family_frame).
+FAMILY_COLUMNS = ("family", "metric", "criterion", "cases", "value", "band", "rank", "verdict")
+
+
+def family_frame(
+    bands: pd.DataFrame, families: dict[str, list[str]], metric: str = "mean_deviation_mm"
+) -> pd.DataFrame:
+    """The verdict per benchmark family (:data:`FAMILY_COLUMNS`): per criterion, the mean of ``metric``'s
+    nominal magnitude over the family's cases and the mean of their bands (a criterion missing a value or a band
+    on a case of the family gets NaN). The lowest is the family's best only when :func:`verdict` finds it better
+    than every other criterion; else each criterion it does not beat is *not discriminated* from it.
+
+    ``verdict``: "best", "not discriminated" (from the best), or "worse" (the best beats it beyond both bands)."""
+    out: list[dict[str, Any]] = []
+    rows = bands[bands["metric"] == metric]
+    for family, cases in families.items():
+        sub = rows[rows["case"].isin(cases)]
+        recs = []
+        for crit in dict.fromkeys(sub["criterion"]):
+            mine = sub[sub["criterion"] == crit]
+            have = set(mine["case"]) == set(cases)
+            vals = mine["value"].abs().to_numpy(float)
+            bnds = mine["band"].to_numpy(float)
+            recs.append(
+                {
+                    "family": family,
+                    "metric": metric,
+                    "criterion": crit,
+                    "cases": len(mine),
+                    "value": float(vals.mean()) if have else math.nan,
+                    "band": float(bnds.mean()) if have else math.nan,
+                }
+            )
+        finite = [r for r in recs if math.isfinite(r["value"])]
+        order = sorted(finite, key=lambda r: r["value"])
+        for k, r in enumerate(order):
+            r["rank"] = k + 1
+        best = order[0] if order else None
+        for r in recs:
+            r.setdefault("rank", math.nan)
+            if best is None or not math.isfinite(r["value"]):
+                r["verdict"] = NOT_DISCRIMINATED
+            elif r is best:
+                others = [o for o in finite if o is not best]
+                beats = [verdict(best["value"], best["band"], o["value"], o["band"]) == 1 for o in others]
+                r["verdict"] = "best" if others and all(beats) else NOT_DISCRIMINATED
+            else:
+                r["verdict"] = (
+                    "worse" if verdict(best["value"], best["band"], r["value"], r["band"]) == 1 else (NOT_DISCRIMINATED)
+                )
+        out += recs
+    return pd.DataFrame(out, columns=list(FAMILY_COLUMNS))

@@ -8,7 +8,7 @@ import math
 import pandas as pd
 import pytest
 
-from pdfail.analysis.bands import BAND_COLUMNS, NOT_DISCRIMINATED, band_frame, verdict, verdict_frame
+from pdfail.analysis.bands import BAND_COLUMNS, NOT_DISCRIMINATED, band_frame, family_frame, verdict, verdict_frame
 from pdfail.errors import ConfigError
 from pdfail.study.expand import expand_study
 from pdfail.study.specs import SUMMARY_COLUMNS
@@ -143,6 +143,33 @@ def test_the_band_is_the_largest_deviation_of_a_member_from_the_nominal():
     assert b["value"] == 2.0 and math.isnan(b["band"]) and b["band_rotation"] == pytest.approx(0.5)
     assert b["widest"] == "rotation 15 deg"
     assert math.isnan(get.loc[("a", "hausdorff_mm"), "band"])  # no value anywhere
+
+
+def _fam_bands(spec):
+    """bands rows (case, criterion, value, band) of mean_deviation_mm."""
+    return pd.DataFrame([{"case": c, "criterion": k, "metric": "mean_deviation_mm", "value": v, "band": b}
+                         for c, k, v, b in spec])
+
+
+def test_a_family_has_a_best_criterion_only_beyond_both_mean_bands():
+    fams = {"F": ["p", "q"]}
+    # a: mean 1.0 +- 0.2; b: mean 2.0 +- 0.3; c: mean 1.1 +- 0.2 (within a's band)
+    bands = _fam_bands([("p", "a", 0.8, 0.1), ("q", "a", -1.2, 0.3), ("p", "b", 2.0, 0.2), ("q", "b", 2.0, 0.4),
+                        ("p", "c", 1.0, 0.2), ("q", "c", 1.2, 0.2), ("r", "a", 9.0, 0.0)])
+    got = family_frame(bands, fams).set_index("criterion")
+    assert got.loc["a", "value"] == pytest.approx(1.0) and got.loc["a", "band"] == pytest.approx(0.2)
+    assert list(got["rank"]) == [1, 3, 2]
+    assert got.loc["a", "verdict"] == NOT_DISCRIMINATED and got.loc["c", "verdict"] == NOT_DISCRIMINATED
+    assert got.loc["b", "verdict"] == "worse"
+    alone = family_frame(bands[bands["criterion"] != "c"], fams).set_index("criterion")
+    assert alone.loc["a", "verdict"] == "best" and alone.loc["b", "verdict"] == "worse"
+    # an unknown band on one case makes the family band unknown: nothing is discriminated from it
+    unknown = bands.assign(band=bands["band"].where(~((bands["case"] == "q") & (bands["criterion"] == "b"))))
+    fu = family_frame(unknown[unknown["criterion"] != "c"], fams).set_index("criterion")
+    assert fu.loc["a", "verdict"] == NOT_DISCRIMINATED and fu.loc["b", "verdict"] == NOT_DISCRIMINATED
+    # a criterion missing a case of the family has no family value
+    fm = family_frame(bands[~((bands["case"] == "q") & (bands["criterion"] == "c"))], fams).set_index("criterion")
+    assert math.isnan(fm.loc["c", "value"]) and fm.loc["c", "verdict"] == NOT_DISCRIMINATED
 
 
 def test_no_member_no_band():
