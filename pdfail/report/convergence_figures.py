@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..analysis.convergence import CONVERGED_MM
+from ..analysis.convergence import CONVERGED_DX, DELTA_M
 from ..study.specs import Study
 from .figures import COLORS, _figure, _save
 
@@ -44,6 +44,7 @@ def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> P
         for t, xcol, xlab in (
             ("delta", "horizon_mm", "horizon delta (mm)"),
             ("m", "m", "m-ratio delta/dx"),
+            (DELTA_M, "dx_mm", "grid spacing dx (mm), delta and m refined together"),
             ("explicit", "dx_mm", "grid spacing dx (mm)"),
         )
         if tags.apply(lambda ts, t=t: t in ts).any()
@@ -72,22 +73,26 @@ def plot_convergence(study: Study, case: str, sub: pd.DataFrame, out: Path) -> P
 
 
 def plot_path_convergence(study: Study, case: str, conv: pd.DataFrame, out: Path) -> Path | None:
-    """Path change between successive refinements (convergence.csv) against the finer run's delta or m, one
-    panel per family, with the convergence tolerance drawn."""
+    """Path change between successive refinements (convergence.csv), in grid spacings of the finer run, against
+    the finer run's delta, m or dx, one panel per family, with the convergence tolerance drawn."""
     sub = conv[conv["case"] == case]
-    fams = [f for f in ("delta", "m") if (sub["family"] == f).any()]
+    fams = [f for f in ("delta", "m", DELTA_M) if (sub["family"] == f).any()]
     if not fams:
         return None
     fig, axes = _figure(study, len(fams))
     for ax, fam in zip(axes, fams, strict=True):
         d = sub[sub["family"] == fam]
-        xcol, xlab = ("fine_horizon_mm", "finer horizon delta (mm)") if fam == "delta" else ("fine_m", "finer m")
+        xcol, xlab = {
+            "delta": ("fine_horizon_mm", "finer horizon delta (mm)"),
+            "m": ("fine_m", "finer m"),
+            DELTA_M: ("fine_dx_mm", "finer grid spacing dx (mm)"),
+        }[fam]
         for i, label in enumerate(study.labels):
             r = d[d["label"] == label].sort_values(xcol)
-            ax.plot(r[xcol], r["path_change_mm"], "o-", color=COLORS[i % len(COLORS)], label=label)
-        ax.axhline(CONVERGED_MM, color="0.4", ls="--", lw=1, label=f"{CONVERGED_MM:g} mm")
-        if fam == "delta":
+            ax.plot(r[xcol], r["path_change_dx"], "o-", color=COLORS[i % len(COLORS)], label=label)
+        ax.axhline(CONVERGED_DX, color="0.4", ls="--", lw=1, label=f"{CONVERGED_DX:g} dx")
+        if fam != "m":
             ax.invert_xaxis()  # refinement to the right
-        title = f"{fam}-refinement ({d['fixed'].iloc[0]})" if len(d) else fam
-        _label_panel(ax, xlab, "path change from the coarser run (mm)", title)
+        title = f"{fam}-refinement ({d['fixed'].iloc[0]})" if len(d) and fam != DELTA_M else f"{fam}-refinement"
+        _label_panel(ax, xlab, "path change from the coarser run (finer dx)", title)
     return _save_case_figure(fig, study, case, out / case / "path_convergence.png")

@@ -11,7 +11,7 @@ from typing import Any
 import pandas as pd
 
 from ..analysis.bands import band_frame, verdict_frame
-from ..analysis.convergence import CONVERGED_MM
+from ..analysis.convergence import CONVERGED_DX, DELTA_M
 from ..analysis.load_displacement import EXPERIMENT_COLUMNS, experiment_values
 from ..analysis.scatter import INITIATION_LENGTH_MM
 from ..analysis.tip_speed import flagged_speed
@@ -252,8 +252,60 @@ def _bands_lines(df: pd.DataFrame) -> list[str]:
     return lines
 
 
+def _levels(r) -> str:
+    return f"({r.coarse_horizon_mm:g}, {r.coarse_m:g}) -> ({r.fine_horizon_mm:g}, {r.fine_m:g})"
+
+
+def _delta_m_lines(conv: pd.DataFrame) -> list[str]:
+    """Every pair of every delta_m family (convergence.csv): path change in mm and in dx, angle changes, the
+    observed order and whether the family converged."""
+    dm = conv[conv["family"] == DELTA_M]
+    if not len(dm):
+        return []
+    head = [
+        "case",
+        "criterion",
+        "levels (delta mm, m)",
+        "dx mm",
+        "path change mm",
+        "path change / dx",
+        "initiation change deg",
+        "kink change deg",
+        "observed order",
+        "converged",
+    ]
+    table = [
+        [
+            r.case,
+            r.label,
+            _levels(r),
+            f"{r.coarse_dx_mm:.3g} -> {r.fine_dx_mm:.3g}",
+            r.path_change_mm,
+            r.path_change_dx,
+            r.initiation_change_deg,
+            r.kink_change_deg,
+            r.observed_order,
+            ("yes" if r.converged else "no") if r.finest_pair else "",
+        ]
+        for r in dm.itertuples()
+    ]
+    return [
+        "### delta-m refinement",
+        "",
+        "delta and m refined together (dx = delta / m falls), each level with its own calibrated strength when "
+        "the study calibrates: the family that can converge to the local solution. Observed order of the path "
+        "change from three successive levels, on the finer pair's row (e1, e2 the coarser and finer pair's "
+        "changes; ln(e1/e2) / ln(dx1/dx2) at a constant ratio, docs/metrics.md); zero or negative: not in the "
+        "asymptotic range.",
+        "",
+        _md_table(head, table),
+        "",
+    ]
+
+
 def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
-    """The finest pair of every refinement family (convergence.csv): path change and whether it converged."""
+    """The finest pair of every refinement family (convergence.csv): path change and whether it converged; then
+    every pair of the delta_m families."""
     if conv is None or not len(conv):
         return []
     last = conv[conv["finest_pair"].astype(bool)]
@@ -263,6 +315,7 @@ def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
         "family",
         "finest pair (delta mm, m)",
         "path change mm",
+        "path change / dx",
         "Hausdorff mm",
         "kink change deg",
         "converged",
@@ -271,9 +324,10 @@ def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
         [
             r.case,
             r.label,
-            f"{r.family} ({r.fixed})",
-            f"({r.coarse_horizon_mm:g}, {r.coarse_m:g}) -> ({r.fine_horizon_mm:g}, {r.fine_m:g})",
+            r.family if r.family == DELTA_M else f"{r.family} ({r.fixed})",
+            _levels(r),
             r.path_change_mm,
+            r.path_change_dx,
             r.path_change_hausdorff_mm,
             r.kink_change_deg,
             "yes" if r.converged else "no",
@@ -285,11 +339,14 @@ def _convergence_lines(conv: pd.DataFrame | None) -> list[str]:
         "## Convergence",
         "",
         f"Path change between the two finest runs of each refinement family (symmetric mean distance between "
-        f"their crack paths); converged when below {CONVERGED_MM:g} mm: {n} of {len(last)} families. Every pair: "
-        "[convergence.csv](convergence.csv); figures: `<case>/path_convergence.png`.",
+        f"their crack paths); converged when below {CONVERGED_DX:g} x the finer run's dx: {n} of {len(last)} "
+        "families. A delta-sweep at fixed m converges to the peridynamic solution of its m, not to the local "
+        "one; the delta_m family below refines both. Every pair: [convergence.csv](convergence.csv); figures: "
+        "`<case>/path_convergence.png`.",
         "",
         _md_table(head, table),
         "",
+        *_delta_m_lines(conv),
     ]
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pdfail.analysis.convergence import CONVERGED_MM, convergence_frame
+from pdfail.analysis.convergence import CONVERGED_DX, convergence_frame
 
 # (run_id, sweep, horizon mm, m, offset of its straight crack in y, mm, kink deg): an m-family at delta = 5 mm
 # and a delta-family at m = 4, the base run (5 mm, 4) in both, listed out of order on purpose.
@@ -48,11 +48,11 @@ def test_families_are_ordered_coarse_to_fine_and_changes_are_path_distances():
 def test_only_the_finest_pair_decides_convergence():
     conv = convergence_frame(_summary(), _reader)
     last = conv[conv["finest_pair"]].set_index("family")
-    assert bool(last.loc["m", "converged"]) and last.loc["m", "path_change_mm"] < CONVERGED_MM
-    assert not bool(last.loc["delta", "converged"])  # 1.0 mm between 5 and 4 mm
+    assert bool(last.loc["m", "converged"]) and last.loc["m", "path_change_mm"] < CONVERGED_DX * 5.0 / 6.0
+    assert not bool(last.loc["delta", "converged"])  # 1.0 mm between 5 and 4 mm, dx = 1 mm
     assert not conv[~conv["finest_pair"]]["converged"].any()
-    strict = convergence_frame(_summary(), _reader, tol_mm=0.25)
-    assert not strict["converged"].any()  # 0.3 mm is not below 0.25 mm
+    strict = convergence_frame(_summary(), _reader, tol_dx=0.3)
+    assert not strict["converged"].any()  # 0.3 mm is not below 0.3 x 5/6 mm = 0.25 mm
 
 
 def test_unfinished_runs_and_missing_paths_are_left_out_or_nan():
