@@ -7,13 +7,16 @@ calibration, reporting and worker start-up). For each study the script writes a 
 ``OUT/time_to_answer.csv``: wall time, the study's runs (summary.csv rows), its calibration fits and their runs
 (calibration.csv), the runs that ended by a stop rule, and the 1-minute load average before and after; then it
 prints the table as markdown (docs/performance.md, "Time to answer"). ``--table`` only prints the table of an
-existing CSV. Run it on a quiet machine: the load average says whether it was.
+existing CSV (``--only NAME,...`` its rows of those studies); ``--save DIR`` also copies the CSV to DIR, a data
+folder that ``--table --out DIR`` reads in turn (docs/calibration.md shows the fair_contest row of
+docs/data/time_to_answer). Run it on a quiet machine: the load average says whether it was.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -79,13 +82,35 @@ def markdown(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("studies", nargs="*", help="study names or files, run in this order")
     ap.add_argument("--out", type=Path, required=True, help="folder for the studies' outputs and the CSV")
     ap.add_argument("--table", action="store_true", help="only print the table of OUT/time_to_answer.csv")
-    args = ap.parse_args(argv)
-    table = pd.read_csv(args.out / "time_to_answer.csv") if args.table else run_studies(args.studies, args.out)
+    ap.add_argument("--only", help="with --table: NAME,... the studies whose rows to print")
+    ap.add_argument("--save", type=Path, help="also copy OUT/time_to_answer.csv to this data folder")
+    return ap
+
+
+def _table(args: argparse.Namespace) -> pd.DataFrame:
+    table = pd.read_csv(args.out / "time_to_answer.csv")
+    return table[table["study"].isin(args.only.split(","))] if args.only else table
+
+
+def render(argv: list[str] | None = None) -> str:
+    """The table of ``--table --out DIR`` (docs/tables), as printed."""
+    args = _parser().parse_args(argv)
+    if not args.table:
+        raise SystemExit("render needs --table")
+    return markdown(_table(args))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    table = _table(args) if args.table else run_studies(args.studies, args.out)
+    if args.save is not None:
+        args.save.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(args.out / "time_to_answer.csv", args.save / "time_to_answer.csv")
     print(markdown(table))
     return 0
 
