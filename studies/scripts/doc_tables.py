@@ -25,9 +25,9 @@ import importlib.util
 import re
 import shlex
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
+from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
@@ -39,8 +39,9 @@ BLOCK = re.compile(
 )
 
 
-@dataclass(frozen=True)
-class Block:
+class Block(NamedTuple):
+    """One generated block: its doc, its command (script and arguments), its body and where the body is."""
+
     doc: Path
     script: str
     args: list[str]
