@@ -323,12 +323,27 @@ class StopCfg(Strict):
         description="stop when the damaged zone (damage >= 0.35) connected to a pre-crack reaches a node within "
         "one dx of the body's outline away from the pre-cracks (true/false)",
     )
+    crack_quiet: PositiveFinite | None = Field(
+        None,
+        description="stop when a crack has grown from a pre-crack and the damaged zone (damage >= 0.35) "
+        "connected to a pre-crack has not grown for this long since the later of the force's peak and its last "
+        "growth (an arrested crack; damage elsewhere does not count), s",
+    )
+    every_tip_reaches_boundary: Flag = Field(
+        False,
+        description="stop when the damaged zone grown from every pre-crack tip inside the body reaches a node "
+        "within one dx of the outline or within one horizon of a no_fail node, away from the pre-cracks "
+        "(true/false)",
+    )
 
     @model_validator(mode="after")
     def _some_rule(self):
-        if self.after_peak_quiet is None and not self.after_peak_drop and not self.crack_reaches_boundary:
+        rules = (self.after_peak_quiet, self.crack_quiet)
+        flags = (self.after_peak_drop, self.crack_reaches_boundary, self.every_tip_reaches_boundary)
+        if all(r is None for r in rules) and not any(flags):
             raise ValueError(
-                "give after_peak_quiet, after_peak_drop: true or crack_reaches_boundary: true (or leave stop out)"
+                "give after_peak_quiet, after_peak_drop: true, crack_reaches_boundary: true, crack_quiet or "
+                "every_tip_reaches_boundary: true (or leave stop out)"
             )
         if self.after_peak_quiet is None and not self.after_peak_drop and "drop_fraction" in self.model_fields_set:
             raise field_error(
@@ -338,9 +353,14 @@ class StopCfg(Strict):
 
     @model_serializer(mode="wrap")
     def _without_absent_drop(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
-        """No ``after_peak_drop`` key when it is off (a stop block's resolved config and config hash stay as before
-        the rule existed), and no ``drop_fraction`` when no rule reads it (the dump parses again)."""
+        """No ``after_peak_drop``, ``crack_quiet`` or ``every_tip_reaches_boundary`` key when it is off (a stop
+        block's resolved config and config hash stay as before the rule existed), and no ``drop_fraction`` when no
+        rule reads it (the dump parses again)."""
         data = handler(self)
+        if isinstance(data, dict) and self.crack_quiet is None:
+            data.pop("crack_quiet", None)
+        if isinstance(data, dict) and not self.every_tip_reaches_boundary:
+            data.pop("every_tip_reaches_boundary", None)
         if isinstance(data, dict) and not self.after_peak_drop:
             data.pop("after_peak_drop", None)
             if self.after_peak_quiet is None:
@@ -496,14 +516,16 @@ class CaseCfg(Strict):
     @model_validator(mode="after")
     def _stop_needs(self):
         stop = self.time.stop
-        for key in ("after_peak_quiet", "after_peak_drop"):
+        for key in ("after_peak_quiet", "after_peak_drop", "crack_quiet"):
             value = None if stop is None else getattr(stop, key)
             if value not in (None, False) and load_observable(self) is None:
                 raise _stop_error(
                     key, "needs a load observable (output.load, a prescribed motion or a load on x or y)", value
                 )
-        if stop is not None and stop.crack_reaches_boundary and not self.precracks:
-            raise _stop_error("crack_reaches_boundary", "needs a pre-crack", True)
+        for key in ("crack_reaches_boundary", "crack_quiet", "every_tip_reaches_boundary"):
+            value = None if stop is None else getattr(stop, key)
+            if value not in (None, False) and not self.precracks:
+                raise _stop_error(key, "needs a pre-crack", value)
         return self
 
 
