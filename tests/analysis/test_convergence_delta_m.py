@@ -3,6 +3,7 @@ in mm and in grid spacings, the observed order of convergence and the dx-relativ
 parallel cracks offset by c dx^p (their path change is known exactly, so the order p must come back)."""
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -25,9 +26,9 @@ def _rid(h, m):
 def _summary(levels, *, kink=None, initiation=None, sweep="delta_m", status="ok"):
     rows = []
     for k, (h, m) in enumerate(levels):
-        rows.append(dict(case="plate", label="cs", run_id=_rid(h, m), sweep=sweep, horizon_mm=h, m=m, dx_mm=h / m,
-                         status=status, kink_angle_deg=kink[k] if kink else 10.0,
-                         initiation_angle_deg=initiation[k] if initiation else 20.0))
+        rows.append({"case": "plate", "label": "cs", "run_id": _rid(h, m), "sweep": sweep, "horizon_mm": h, "m": m,
+                     "dx_mm": h / m, "status": status, "kink_angle_deg": kink[k] if kink else 10.0,
+                     "initiation_angle_deg": initiation[k] if initiation else 20.0})
     return pd.DataFrame(rows[::-1])  # listed fine to coarse: the family orders itself by dx
 
 
@@ -52,7 +53,7 @@ def test_paths_offset_by_c_dx_to_the_p_give_the_order_p_back(levels, p):
     conv = _dm(convergence_frame(_summary(levels), _reader(levels, lambda dx: 3.0 * dx**p)))
     dxs = [h / m for h, m in levels]
     assert list(conv["coarse_dx_mm"]) == pytest.approx(dxs[:-1]) and list(conv["fine_dx_mm"]) == pytest.approx(dxs[1:])
-    changes = [3.0 * (a**p - b**p) for a, b in zip(dxs, dxs[1:])]
+    changes = [3.0 * (a**p - b**p) for a, b in itertools.pairwise(dxs)]
     assert conv["path_change_mm"].to_numpy() == pytest.approx(changes, rel=1e-6)
     assert conv["path_change_dx"].to_numpy() == pytest.approx(np.array(changes) / dxs[1:], rel=1e-6)
     assert math.isnan(conv["observed_order"].iloc[0])  # the coarsest pair has no coarser pair
@@ -112,8 +113,9 @@ def test_a_summary_without_the_initiation_column_still_has_the_family():
 def test_delta_m_runs_form_their_own_family_apart_from_delta_and_m_sweeps():
     levels = NONUNIFORM
     df = _summary(levels)
-    extra = dict(case="plate", label="cs", status="ok", kink_angle_deg=10.0, initiation_angle_deg=20.0)
-    df = pd.concat([df, pd.DataFrame([dict(extra, run_id=_rid(5, 6), sweep="m", horizon_mm=5.0, m=6.0, dx_mm=5 / 6)])])
+    extra = {"case": "plate", "label": "cs", "status": "ok", "kink_angle_deg": 10.0, "initiation_angle_deg": 20.0}
+    m6 = {**extra, "run_id": _rid(5, 6), "sweep": "m", "horizon_mm": 5.0, "m": 6.0, "dx_mm": 5 / 6}
+    df = pd.concat([df, pd.DataFrame([m6])])
     read = _reader([*levels, (5.0, 6.0)], lambda dx: dx)
     conv = convergence_frame(df, read)
     assert list(_dm(conv)["fine_run"]) == [_rid(5, 4), _rid(4, 5)]

@@ -57,7 +57,8 @@ def test_unknown_names_on_the_command_line_are_one_line_errors(tmp_path, capsys,
     assert err.count("\n") == 0 and "shipped cases:" in err and "quickstart" not in err
     assert main(["study", "quickstrat", "--out", "q"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and ("shipped studies: calibrated_scb, convergence_dm, criteria, criteria_calibrated, dlsp_delta, "
+    assert err.count("\n") == 0 and ("shipped studies: calibrated_scb, convergence_dm, criteria, criteria_calibrated, "
+                                      "dlsp_delta, "
                                       "experiments, fair_contest, fracture_fine, lattice_dlsp, paper, quickstart") in err
     assert not (tmp_path / "r").exists() and not (tmp_path / "q").exists()
 

@@ -45,13 +45,15 @@ def test_every_level_gets_its_own_strength_fit(tmp_path):
 BAD = {
     "two levels": ([[0.005, 2], [0.004, 3]], r"sweeps\.0\.levels: give at least 3 levels"),
     "delta not falling": ([[0.005, 2], [0.005, 3], [0.003, 4]],
-                          r"sweeps\.0\.levels: delta must fall strictly from level to level \(levels\.1: 0\.005 m after"),
+                          r"sweeps\.0\.levels: delta must fall strictly from level to level "
+                          r"\(levels\.1: 0\.005 m after"),
     "delta rising": ([[0.004, 2], [0.005, 3], [0.003, 4]], r"sweeps\.0\.levels: delta must fall strictly"),
     "m not rising": ([[0.005, 2], [0.004, 3], [0.003, 3]],
                      r"sweeps\.0\.levels: m must rise strictly from level to level \(levels\.2: 3 after 3\)"),
     "a level of one number": ([[0.005, 2], [0.004, 3], [0.003]], r"sweeps\.0\.levels\.2: too few items"),
     "a negative delta": ([[0.005, 2], [0.004, 3], [-0.003, 4]], r"sweeps\.0\.levels\.2\.0: .*greater than 0"),
-    "a quoted m": ([[0.005, 2], [0.004, "3"], [0.003, 4]], r"sweeps\.0\.levels\.1\.1: must be a number, not the string"),
+    "a quoted m": ([[0.005, 2], [0.004, "3"], [0.003, 4]],
+                   r"sweeps\.0\.levels\.1\.1: must be a number, not the string"),
 }
 
 
