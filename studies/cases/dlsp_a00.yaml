@@ -25,12 +25,16 @@
 #   grip edge and no crack leaves the tips by 3 ms (docs/validation.md). Large grips keep the contact stress
 #   below the crack-tip stress for both criteria.
 # - Plane stress, thickness 5 mm.
-# - The run ends when the fracture is over (time.stop, the same for every criterion): the grip force (the
-#   upper grip's y component, output.load) is below 10 % of its peak (the plate is in two pieces; the
-#   damping drag on a free half is ~1 %) with no bond broken for 0.2 ms. Not crack_reaches_boundary: the
-#   first of the two cracks to reach an edge would end the run while the other still grows. end_time
-#   6 ms is only an upper bound (3 ms cut mnsc's crack short at 30 deg, still growing at 77-84 % of its
-#   peak force).
+# - The run ends when the fracture is over (time.stop, the same for every criterion), at the first of: the
+#   grip force (the upper grip's y component, output.load) is below 10 % of its peak (the plate is in two
+#   pieces; the damping drag on a free half is ~1 %) with no bond broken for 0.2 ms; the cracks of both
+#   tips have reached the outline or a grip (every_tip_reaches_boundary; not crack_reaches_boundary, which
+#   ends the run when the first of the two cracks reaches an edge while the other still grows); the crack
+#   grown from the pre-crack has been still for 0.5 ms after the force peak (crack_quiet: at delta 4 mm,
+#   m 4, MNSC's tip cracks arrest at ~3.1 ms while cracks from the grip edges grow on, ~60 % of the peak
+#   force at 6 ms; 0.5 ms is longer than the ~0.3 ms pause of a von Mises branch that then grew on, and
+#   ~4 wave transits of the diagonal). end_time 6 ms is only an upper bound (3 ms cut mnsc's crack short
+#   at 30 deg, still growing at 77-84 % of its peak force).
 # Resolution: coarse default delta = 5 mm, m = 3 (dx = 1.67 mm), ~15 s on 1 thread (docs/validation.md).
 # Publication quality (paper Fig. 8): delta = 4 mm, m = 4 (dx = 1 mm); m-convergence at delta = 5 mm.
 name: dlsp_a00
@@ -49,6 +53,6 @@ boundary_conditions:
   - {type: velocity, set: grip_ur, component: both, value: 0.0707107, function: {type: ramp, t_ramp: 5.0e-4}}
   - {type: velocity, set: grip_ll, component: both, value: -0.0707107, function: {type: ramp, t_ramp: 5.0e-4}}
 damping: 2000.0
-time: {end_time: 0.006, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.1}}
+time: {end_time: 0.006, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.1, every_tip_reaches_boundary: true, crack_quiet: 5.0e-4}}
 criterion: {name: critical_stretch, params: {}}
 output: {snapshots: 300, load: {set: grip_ur, component: y}}  # one per 20 us, as at the 3 ms end

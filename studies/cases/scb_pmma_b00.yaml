@@ -23,6 +23,6 @@ boundary_conditions:
   - {type: roller, set: support_right, component: y}
   - {type: velocity, set: load, component: y, value: -0.2, function: {type: ramp, t_ramp: 2.0e-4}}
 damping: 2000.0
-time: {end_time: 6.0e-3, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.5, crack_reaches_boundary: true}}
+time: {end_time: 6.0e-3, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.5, crack_reaches_boundary: true, every_tip_reaches_boundary: true}}
 criterion: {name: critical_stretch, params: {}}
 output: {snapshots: 150}

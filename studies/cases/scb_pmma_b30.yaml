@@ -18,10 +18,11 @@
 # around the load zone first, ~2P/(pi t r) there: docs/validation.md); critical stretch, energy and mnsc are not
 # affected by the compression.
 # The run ends when the fracture is over (time.stop, alike for every criterion): the crack from the tip reaches the
-# outline, or the load's force is below half its peak with no bond broken for 0.2 ms (40 um of load travel;
-# once the crack reaches the load roller's zone, whose unbreakable bonds hold the halves, the force climbs
-# again and the supports' zones tear: that is no longer the experiment);
-# end_time 6 ms is only an upper bound.
+# outline, or comes within one horizon of a roller's zone (every_tip_reaches_boundary: its bonds into the zone
+# cannot break, so it can grow no further; once it is there the unbreakable bonds hold the halves, the force
+# climbs again and the supports' zones tear: that is no longer the experiment; at delta 3 mm, m 4, MNSC's
+# crack crept on against the zone to 6 ms at up to 0.96 of the peak force), or the load's force is below half
+# its peak with no bond broken for 0.2 ms (40 um of load travel); end_time 6 ms is only an upper bound.
 # Resolution: coarse default delta = 3 mm, m = 3 (dx = 1 mm), well under a minute on 2 cores.
 # Publication quality (no paper resolution; this project's recommendation): delta = 2 mm, m = 4 (dx = 0.5 mm).
 name: scb_pmma_b30
@@ -42,6 +43,6 @@ boundary_conditions:
   - {type: roller, set: support_right, component: y}
   - {type: velocity, set: load, component: y, value: -0.2, function: {type: ramp, t_ramp: 2.0e-4}}
 damping: 2000.0
-time: {end_time: 6.0e-3, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.5, crack_reaches_boundary: true}}
+time: {end_time: 6.0e-3, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.5, crack_reaches_boundary: true, every_tip_reaches_boundary: true}}
 criterion: {name: critical_stretch, params: {}}
 output: {snapshots: 150}
