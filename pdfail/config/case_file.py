@@ -332,7 +332,7 @@ class StopCfg(Strict):
     every_tip_reaches_boundary: Flag = Field(
         False,
         description="stop when the damaged zone grown from every pre-crack tip inside the body reaches a node "
-        "within one dx of the outline or within one horizon of a no_fail node, away from the pre-cracks "
+        "within one dx of the outline or next to a no_fail node, away from the pre-cracks "
         "(true/false)",
     )
 

@@ -19,8 +19,8 @@ the step loop pays nothing; the end time stays an upper bound.
   farther than one horizon from every pre-crack (an edge crack's mouth does not count), lies in the crack zone.
 - ``every_tip_reaches_boundary``: for every pre-crack tip inside the body (pdfail.analysis.paths.crack_tips), the
   damaged zone grown from it (the crack zone with the pre-cracks' horizon band cut away farther than one horizon
-  from that tip) holds a node within one dx of the outline or within one horizon of a ``no_fail`` node (a grip or
-  a roller: the crack can grow no further), away from the pre-cracks. Never fires on a case without a tip.
+  from that tip) holds a node within one dx of the outline or next to a ``no_fail`` node on the grid (a grip or a
+  roller: the crack can grow no further), away from the pre-cracks. Never fires on a case without a tip.
 The boundary rules are evaluated only at rows where the broken pairs grew.
 """
 
@@ -31,7 +31,6 @@ from collections.abc import Sequence
 import numpy as np
 import shapely
 from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from ..analysis.paths import crack_tips
 from ..config.case_file import StopCfg, load_observable
@@ -97,10 +96,10 @@ class StopRule:
         if not self.stop.every_tip_reaches_boundary:
             return
         ends = near_edge.copy()
-        if built.protected is not None and built.protected.any():
-            fixed = np.flatnonzero(built.protected)
-            dist, _ = cKDTree(disc.x[fixed]).query(disc.x, distance_upper_bound=disc.horizon * (1 + 1e-9))
-            ends |= (dist <= disc.horizon) & ~built.protected
+        if built.protected is not None:  # the nodes next to a no_fail node on the grid (8-connected)
+            image = np.zeros(self.shape, bool)
+            image[self.cells[0][built.protected], self.cells[1][built.protected]] = True
+            ends |= ndimage.binary_dilation(image, structure=_EIGHT)[self.cells] & ~built.protected
         self.ends = np.flatnonzero(ends & ~near_crack)
         precracks = [(c.start, c.end) for c in cfg.precracks]
         for tip in crack_tips(outline, precracks, 0.5 * disc.dx):

@@ -18,10 +18,10 @@
 # around the load zone first, ~2P/(pi t r) there: docs/validation.md); critical stretch, energy and mnsc are not
 # affected by the compression.
 # The run ends when the fracture is over (time.stop, alike for every criterion): the crack from the tip reaches the
-# outline, or comes within one horizon of a roller's zone (every_tip_reaches_boundary: its bonds into the zone
-# cannot break, so it can grow no further; once it is there the unbreakable bonds hold the halves, the force
-# climbs again and the supports' zones tear: that is no longer the experiment; at delta 3 mm, m 4, MNSC's
-# crack crept on against the zone to 6 ms at up to 0.96 of the peak force), or the load's force is below half
+# outline, or reaches a roller's zone (every_tip_reaches_boundary: a node next to the zone; the zone's bonds
+# cannot break, so the crack can grow no further; once it is there the unbreakable bonds hold the halves, the
+# force climbs again and the supports' zones tear: that is no longer the experiment; at delta 3 mm, m 4,
+# MNSC's damage crept on around the zone to 6 ms at up to 0.96 of the peak force), or the load's force is below half
 # its peak with no bond broken for 0.2 ms (40 um of load travel); end_time 6 ms is only an upper bound.
 # Resolution: coarse default delta = 3 mm, m = 3 (dx = 1 mm), well under a minute on 2 cores.
 # Publication quality (no paper resolution; this project's recommendation): delta = 2 mm, m = 4 (dx = 0.5 mm).

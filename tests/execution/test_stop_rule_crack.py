@@ -143,14 +143,14 @@ def test_one_tips_two_cracks_do_not_stand_for_the_other_tip(two_tips):
 
 
 def test_a_no_fail_zone_counts_as_the_end_of_a_crack_for_every_tip_reaches_boundary():
-    """A crack that stops one horizon short of a grip (its bonds into the grip cannot break) has reached it."""
+    """A crack at a grip (its bonds into the grip cannot break) has reached the end of the breakable body."""
     stop = {"every_tip_reaches_boundary": True}
-    near_top = (0.020, 0.0365)  # within one horizon (4 mm) of the top set's nodes, 3.5 mm (> dx) from the outline
+    near_top = (0.020, 0.038)  # the node row next to the top set's, 2 mm (> dx) from the outline
     grip = built(stop, no_fail=["top"])
     free = built(stop)
     for b, expected in ((grip, "every_tip_reaches_boundary"), (free, None)):
         pre = damage_along(b, (TIP_LEFT, TIP_RIGHT))
-        phi = damage_along(b, (TIP_RIGHT, near_top), (TIP_LEFT, (0.004, 0.0365)), base=pre)
+        phi = damage_along(b, (TIP_RIGHT, near_top), (TIP_LEFT, (0.004, 0.038)), base=pre)
         rule = StopRule(b, b.cfg.time.stop, COLUMNS)
         assert rule.check(Damage(phi), [0, 0.0, 0.0, 1]) == expected
 
