@@ -14,9 +14,9 @@
 # a ~68,000-node plate before it: past the ~15 min this study is meant to take.
 # initiation_change_deg is empty here: the DLSP reference gives no notch_direction_deg (docs/metrics.md).
 # Cost on the 2-core machine, measured (/usr/bin/time pdfail study studies/convergence_dm.yaml --out DIR
-# --workers 2, sharing the cores with two other studies, load average 6.1-8.3): 11 min 25 s wall, 421 s of CPU;
-# 6 fits of 2-3 runs each (13 calibration runs, ~6 min), then 6 runs (5 min 11 s): critical_stretch 10 s, 37 s,
-# 100 s and mnsc 28 s, 103 s, 164 s at the three levels (mnsc runs to the 6 ms end time at every level).
+# --workers 2, sharing the cores with two other studies, load average 4.7-6.1): 5 min 34 s wall, 263 s of CPU;
+# 6 fits of 2-3 runs each (13 calibration runs, ~3 min 50 s), then 6 runs (1 min 42 s): critical_stretch 4 s,
+# 15 s, 49 s (every_tip_reaches_boundary) and mnsc 10 s, 33 s, 52 s (crack_quiet) at the three levels.
 name: convergence_dm
 description: >-
   DLSP alpha = 30 deg, critical stretch and MNSC, delta and m refined together (dx 2 -> 1.25 -> 0.8 mm), each
