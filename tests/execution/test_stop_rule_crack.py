@@ -148,9 +148,10 @@ def test_a_no_fail_zone_counts_as_the_end_of_a_crack_for_every_tip_reaches_bound
     near_top = (0.020, 0.038)  # the node row next to the top set's, 2 mm (> dx) from the outline
     grip = built(stop, no_fail=["top"])
     free = built(stop)
-    for b, expected in ((grip, "every_tip_reaches_boundary"), (free, None)):
+    short = (0.020, 0.0353)  # two node rows short of the grip's neighbours: not there yet
+    for b, end, expected in ((grip, near_top, "every_tip_reaches_boundary"), (free, near_top, None), (grip, short, None)):
         pre = damage_along(b, (TIP_LEFT, TIP_RIGHT))
-        phi = damage_along(b, (TIP_RIGHT, near_top), (TIP_LEFT, (0.004, 0.038)), base=pre)
+        phi = damage_along(b, (TIP_RIGHT, end), (TIP_LEFT, (0.004, end[1])), base=pre)
         rule = StopRule(b, b.cfg.time.stop, COLUMNS)
         assert rule.check(Damage(phi), [0, 0.0, 0.0, 1]) == expected
 
