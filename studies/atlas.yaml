@@ -1,17 +1,18 @@
 # The atlas: every case with an experimental crack path (SCB beta = 0-50 deg, SECC alpha = 0-60 deg), the
-# paper's DLSP benchmarks with the alpha = 0 null test, Kalthoff-Winkler and soda-lime glass, with the five
+# paper's DLSP benchmarks with the alpha = 0 null test and Kalthoff-Winkler, with the five
 # built-in criteria, each criterion's strength fitted on the LEFM peak load of a long-crack mode-I plate of the
 # case's material (a / delta = 8 at the cases' delta; docs/calibration.md), and a noise band for every
 # (case, criterion): the specimen turned 15 and 30 deg inside the lattice and the nodes jittered by 0.1 dx
 # (seeds 1-3), five extra runs each (docs/formats.md, band). docs/results.md is generated from its CSVs:
 #   pdfail study studies/atlas.yaml --out results/atlas
 #   python studies/scripts/atlas.py results/atlas results/atlas_solver      # docs/data/atlas/*.csv, docs/results.md
-# Resolutions: the cases' coarse defaults (SCB and SECC delta = 3 mm, m = 3; Kalthoff-Winkler delta = 2 mm;
-# glass delta = 1 mm), DLSP at delta = 4 mm, m = 3 (its plate is a / delta = 8 there). The measured cost is in
-# docs/results.md.
+# Resolutions: the cases' coarse defaults (SCB and SECC delta = 3 mm, m = 3), Kalthoff-Winkler at delta = 2 mm and
+# DLSP at delta = 4 mm, m = 3 (their plates are a / delta = 8 there). The measured cost is in docs/results.md.
+# Glass (glass_branching_12mpa, studies/fracture_fine.yaml) is not in the atlas: its five fits on the glass plate
+# at delta = 1 mm, m = 4 alone cost more than the rest of the atlas's calibration.
 name: atlas
 description: >-
-  The experimental suite (SCB, SECC), the DLSP benchmarks and their null test, Kalthoff-Winkler and glass with the
+  The experimental suite (SCB, SECC), the DLSP benchmarks and their null test and Kalthoff-Winkler with the
   five built-in criteria, fitted on each material's long-crack mode-I plate, with a lattice-orientation and
   node-jitter band for every comparison.
 cases:
@@ -31,7 +32,6 @@ cases:
   - {case: dlsp_a45, discretization: {horizon: 0.004, m: 3}}
   - {case: dlsp_a62p5, discretization: {horizon: 0.004, m: 3}}
   - {case: kalthoff_winkler, discretization: {horizon: 0.002, m: 3}}
-  - {case: glass_branching_12mpa}
 criteria:
   - {name: critical_stretch}
   - {name: energy}
@@ -91,19 +91,6 @@ calibrate:
       source: >-
         P = 2 b t K_Ic / (F(a/b) sqrt(pi a)) (Tada, Paris & Irwin 2000), 2b = 64 mm, 2a = 32 mm (a / delta = 8 at delta = 2 mm), t = 5 mm,
         K_Ic = sqrt(E G0) = 64.65 MPa sqrt(m) (maraging steel E 190 GPa, G0 2.2e4 J/m^2)
-    factor: 1.4
-    tolerance: 0.03
-    max_runs: 8
-  - case: cct_glass_mode1
-    cases: [glass_branching_12mpa]
-    observable: peak_force
-    load: {set: top, component: y}
-    target:
-      value: 0.8256
-      unit: kN
-      source: >-
-        P = 2 b t K_Ic / (F(a/b) sqrt(pi a)) (Tada, Paris & Irwin 2000), 2b = 60 mm, 2a = 20 mm, t = 5 mm,
-        K_Ic = sqrt(E G0) = 0.523 MPa sqrt(m) (soda-lime glass E 72 GPa, G0 3.8 J/m^2)
     factor: 1.4
     tolerance: 0.03
     max_runs: 8

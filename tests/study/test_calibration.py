@@ -292,13 +292,11 @@ def test_the_five_criteria_study_calibrates_every_case_on_its_own_material():
     assert {j.strength for j in st.calibration} == {"s0", "w_c", "sigma_t", "tau_crit", "sigma_crit"}
 
 
-@pytest.mark.parametrize("study, other_ab", [
-    ("criteria_calibrated", {}), ("experiments", {}), ("atlas", {"cct_glass_mode1": 1 / 3}), ("atlas_solver", {})])
-def test_the_comparison_studies_calibrate_on_a_crack_long_against_the_horizon(study, other_ab):
+@pytest.mark.parametrize("study", ["criteria_calibrated", "experiments", "atlas", "atlas_solver"])
+def test_the_comparison_studies_calibrate_on_a_crack_long_against_the_horizon(study):
     """Every fit of the comparison studies is on a mode-I plate of its cases' material whose half crack is at
     least 8 horizons at the fit's own resolution (a/delta >= 8: out of the size-effect regime,
-    docs/calibration.md), its target the LEFM load of the plate at a/b = 0.5 (F = 1.1862; the atlas's glass plate
-    is the fine-fracture study's, a/b = 1/3)."""
+    docs/calibration.md), its target the LEFM load of the plate at a/b = 0.5 (F = 1.1862)."""
     from pdfail.config.case_file import read_case_file
     from pdfail.study.expand import expand_study
 
@@ -309,10 +307,7 @@ def test_the_comparison_studies_calibrate_on_a_crack_long_against_the_horizon(st
         plate = read_case_file(STUDIES / "cases" / f"{job.case_name}.yaml")
         P, f_ab, lam = _cct_peak(plate)
         assert cal.target_si == pytest.approx(P, rel=2e-3) and job.target == pytest.approx(P, rel=2e-3)
-        if job.case_name in other_ab:  # a plate of another a/b (glass: 2a = 20 mm in 2b = 60 mm)
-            assert lam == pytest.approx(other_ab[job.case_name])
-        else:
-            assert lam == pytest.approx(0.5) and f_ab == pytest.approx(1.1862, abs=1e-4)
+        assert lam == pytest.approx(0.5) and f_ab == pytest.approx(1.1862, abs=1e-4)
         (crack,) = job.cfg.precracks
         assert job.cfg.discretization.horizon == pytest.approx(job.horizon)
         assert abs(crack.end[0] - crack.start[0]) / 2 / job.horizon >= 8 - 1e-9, (job.case_name, job.horizon)
