@@ -1,7 +1,7 @@
 """How each run of a study ended: the stop rule (or the end time) and when, as a markdown table.
 
     python studies/scripts/stop_table.py results/fair_contest [--save docs/data/fair_contest]
-    python studies/scripts/stop_table.py docs/data/fair_contest
+    python studies/scripts/stop_table.py docs/data/fair_contest [--cases a,b]
 
 Reads the study's summary.csv and each run's manifest.json (``stop_reason``, ``stop_time``, and the planned end
 time from ``resolved_config``); one row per case, one column per criterion label: "rule at t ms (end T ms)".
@@ -36,8 +36,10 @@ def stops(out: Path) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def stop_table(out: Path) -> str:
+def stop_table(out: Path, cases: list[str] | None = None) -> str:
     runs = stops(out)
+    if cases:
+        runs = runs[runs["case"].isin(cases)]
     labels = list(dict.fromkeys(runs["label"]))
     lines = ["| case | " + " | ".join(labels) + " |", "| --- |" + " --- |" * len(labels)]
     for case, rows in runs.groupby("case", sort=False):
@@ -57,12 +59,14 @@ def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("folder", type=Path, help="a study's output folder, or a data folder --save wrote")
     ap.add_argument("--save", type=Path, help="copy the table's inputs to this data folder")
+    ap.add_argument("--cases", type=lambda v: v.split(","), help="comma-separated cases: only their rows")
     return ap
 
 
 def render(argv: list[str] | None = None) -> str:
     """The table, as printed (docs/tables: no --save)."""
-    return stop_table(_parser().parse_args(argv).folder)
+    args = _parser().parse_args(argv)
+    return stop_table(args.folder, args.cases)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.save is not None:
         args.save.mkdir(parents=True, exist_ok=True)
         stops(args.folder).to_csv(args.save / "summary.csv", index=False)
-    print(stop_table(args.folder))
+    print(stop_table(args.folder, args.cases))
     return 0
 
 

@@ -21,7 +21,9 @@ EXPECTED = {
         "python studies/scripts/calibration_table.py docs/data/criteria_calibrated",
         "python studies/scripts/g_eff_table.py --table docs/data/g_eff --pivot",
         "python studies/scripts/stop_table.py docs/data/fair_contest",
-        "python studies/scripts/stop_table.py docs/data/criteria_calibrated",
+        "python studies/scripts/stop_table.py docs/data/criteria_calibrated --cases pmma_beam_e01,concrete_beam_offset,"
+        "kalthoff_winkler",
+        "python studies/scripts/stop_table.py docs/data/stop_check",
         "python studies/scripts/time_to_answer.py --table --out docs/data/time_to_answer --only fair_contest",
     },
 }
