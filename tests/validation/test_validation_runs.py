@@ -53,7 +53,7 @@ KW_TIPS_MM = ((50.1, 25.0), (50.1, -25.0))
 # directions (45 deg, where a coarse square lattice pulls a crack, docs/validation.md "Lattice band", and 90 deg)
 # by more than the kink metric's error at these grids (2 deg at dx = 1 mm, docs/metrics.md). The source gives one
 # angle, "about 70 deg", and no scatter, so the project's 70 +- 5 deg is the band for agreement; what the runs
-# give against it is in docs/validation.md.
+# give against it is in docs/results.md ("Kalthoff–Winkler").
 KW_KINK_BAND_DEG = 15.0
 
 
@@ -113,8 +113,7 @@ def test_glass_12mpa_branches_repeatedly_below_cR(tmp_path):
 
 @pytest.mark.parametrize("name, ref", [
     ("dlsp_a30", "dlsp_a30_mts"), ("dlsp_a45", "dlsp_a45_mts"),
-    # at the coarse grid mnsc's kink error is +6.7 deg against critical stretch's +8.5 deg (analysis version 6, the
-    # influence-aware s0); it was +12.7 vs +9.3 with analysis version 4 and the earlier s0 (docs/validation.md)
+    # the kinks of all five criteria on these cases, with their noise bands: docs/results.md
     ("dlsp_a62p5", "dlsp_a62p5_mts"),
     ("scb_pmma_b30", "scb_pmma_b30_experiment")])
 def test_mnsc_vs_critical_stretch_kink(tmp_path, name, ref):
