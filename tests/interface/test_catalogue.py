@@ -26,7 +26,7 @@ def test_cases_and_studies_list_names_with_their_descriptions(capsys, tmp_path, 
     studies = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines()}
     assert set(studies) == {"quickstart", "criteria", "paper", "dlsp_delta", "calibrated_scb", "lattice_dlsp",
                             "criteria_calibrated", "fracture_fine", "experiments", "fair_contest", "convergence_dm",
-                            "atlas", "atlas_solver", "stop_check"}
+                            "atlas", "atlas_secc", "atlas_solver", "stop_check"}
     assert "Critical stretch vs the paper's MNSC" in studies["quickstart"]  # the folded description, one line
     assert main(["studies", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
@@ -58,7 +58,7 @@ def test_unknown_names_on_the_command_line_are_one_line_errors(tmp_path, capsys,
     assert err.count("\n") == 0 and "shipped cases:" in err and "quickstart" not in err
     assert main(["study", "quickstrat", "--out", "q"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and ("shipped studies: atlas, atlas_solver, calibrated_scb, convergence_dm, criteria, criteria_calibrated, "
+    assert err.count("\n") == 0 and ("shipped studies: atlas, atlas_secc, atlas_solver, calibrated_scb, convergence_dm, criteria, criteria_calibrated, "
                                       "dlsp_delta, "
                                       "experiments, fair_contest, fracture_fine, lattice_dlsp, paper, quickstart, stop_check") in err
     assert not (tmp_path / "r").exists() and not (tmp_path / "q").exists()

@@ -292,7 +292,7 @@ def test_the_five_criteria_study_calibrates_every_case_on_its_own_material():
     assert {j.strength for j in st.calibration} == {"s0", "w_c", "sigma_t", "tau_crit", "sigma_crit"}
 
 
-@pytest.mark.parametrize("study", ["criteria_calibrated", "experiments", "atlas", "atlas_solver"])
+@pytest.mark.parametrize("study", ["criteria_calibrated", "experiments", "atlas", "atlas_secc", "atlas_solver"])
 def test_the_comparison_studies_calibrate_on_a_crack_long_against_the_horizon(study):
     """Every fit of the comparison studies is on a mode-I plate of its cases' material whose half crack is at
     least 8 horizons at the fit's own resolution (a/delta >= 8: out of the size-effect regime,
