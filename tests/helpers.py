@@ -75,3 +75,17 @@ def one_thread():
     numba.set_num_threads(1)
     yield
     numba.set_num_threads(before)
+
+
+def assert_bad_case_is_one_line(tmp_path, capsys, data, where):
+    """``pdfail run`` on the case ``data`` (a dict) exits 2 with one error line naming ``where``, writing nothing."""
+    import yaml
+
+    from pdfail.cli.main import main
+
+    path = tmp_path / "case.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and where in err, err
+    assert not (tmp_path / "out").exists()

@@ -264,6 +264,12 @@ class Data:
         return ("", [best, *ties]) if ties else (best, [])
 
 
+def _row(frame: pd.DataFrame, column: str, value: str) -> pd.Series | None:
+    """The first row of ``frame`` whose ``column`` is ``value`` (None without one)."""
+    hit = frame[frame[column] == value]
+    return hit.iloc[0] if len(hit) else None
+
+
 def _name(label: str) -> str:
     return {"critical_stretch": "critical stretch", "mnsc": "MNSC", "mises": "von Mises", "tresca": "Tresca"}.get(
         label, label
@@ -394,11 +400,10 @@ def _calibration(p: Page, d: Data) -> None:
     for (plate, h, m), g in d.cal.groupby(["calibration_case", "horizon_mm", "m"], sort=False):
         cells = [f"`{plate}`, δ = {p.num(h, 'g')} mm, m = {p.num(m, 'g')}"]
         for label in CRITERIA:
-            r = g[g["name"] == label]
-            if not len(r):
+            r = _row(g, "name", label)
+            if r is None:
                 cells.append("–")
                 continue
-            r = r.iloc[0]
             flag = " ⚑" if abs(r["g_eff_ratio"] - 1) > 0.10 else ""
             conv = "" if bool(r["converged"]) else " (not converged)"
             cells.append(
@@ -650,11 +655,10 @@ def _verdicts(p: Page, d: Data) -> None:
             continue
         cells = []
         for label in CRITERIA:
-            r = fam[fam["criterion"] == label]
-            if not len(r):
+            r = _row(fam, "criterion", label)
+            if r is None:
                 cells.append("–")
                 continue
-            r = r.iloc[0]
             s = f"{p.num(r['value'], '.1f' if metric.endswith('_deg') else '.2f')} ± "
             s += p.num(r["band"], ".1f" if metric.endswith("_deg") else ".2f")
             cells.append(f"**{s}**" if r["verdict"] == "best" else s)

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
 
-from pdfail.cli.main import main
 from pdfail.config.case_file import parse_case
 from pdfail.execution.run import run_case
 from pdfail.io.provenance import config_hash
+from tests.helpers import assert_bad_case_is_one_line
 
 from .test_stop_rule import case
 
@@ -52,9 +51,4 @@ def test_drop_fraction_goes_with_after_peak_drop_and_an_absent_rule_keeps_the_co
     ],
 )
 def test_bad_after_peak_drop_is_one_line_naming_the_key(tmp_path, capsys, data, where):
-    path = tmp_path / "case.yaml"
-    path.write_text(yaml.safe_dump(data))
-    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and where in err, err
-    assert not (tmp_path / "out").exists()
+    assert_bad_case_is_one_line(tmp_path, capsys, data, where)

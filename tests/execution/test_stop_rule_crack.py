@@ -6,14 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-import yaml
 
-from pdfail.cli.main import main
 from pdfail.config.case_file import StopCfg, parse_case
 from pdfail.execution.build import build_case
 from pdfail.execution.run import run_case
 from pdfail.execution.stop_rule import StopRule
 from pdfail.io.provenance import config_hash
+from tests.helpers import assert_bad_case_is_one_line
 
 from .test_stop_rule import case
 
@@ -196,12 +195,7 @@ def test_runs_end_by_the_crack_rules_on_the_fixed_runs_trajectory(fixed):
     ],
 )
 def test_bad_crack_rules_are_one_line_errors_naming_the_key(tmp_path, capsys, data, where):
-    path = tmp_path / "case.yaml"
-    path.write_text(yaml.safe_dump(data))
-    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and where in err, err
-    assert not (tmp_path / "out").exists()
+    assert_bad_case_is_one_line(tmp_path, capsys, data, where)
 
 
 def test_absent_crack_rules_keep_the_config_hash_and_a_dump_parses_again():
