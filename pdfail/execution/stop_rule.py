@@ -97,8 +97,7 @@ class StopRule:
             return
         ends = near_edge.copy()
         if built.protected is not None:  # the nodes next to a no_fail node on the grid (8-connected)
-            image = np.zeros(self.shape, bool)
-            image[self.cells[0][built.protected], self.cells[1][built.protected]] = True
+            image = self._image(built.protected)
             ends |= ndimage.binary_dilation(image, structure=_EIGHT)[self.cells] & ~built.protected
         self.ends = np.flatnonzero(ends & ~near_crack)
         precracks = [(c.start, c.end) for c in cfg.precracks]
@@ -144,12 +143,17 @@ class StopRule:
             return "every_tip_reaches_boundary"
         return None
 
+    def _image(self, nodes: np.ndarray) -> np.ndarray:
+        """The node mask ``nodes`` as a boolean image of the node grid."""
+        assert self.cells is not None
+        image = np.zeros(self.shape, bool)
+        image[self.cells[0][nodes], self.cells[1][nodes]] = True
+        return image
+
     def _labels(self, cracked: np.ndarray) -> np.ndarray:
         """The 8-connected zone label of each node of ``cracked`` on the node grid (0 elsewhere)."""
         assert self.cells is not None
-        image = np.zeros(self.shape, bool)
-        image[self.cells[0][cracked], self.cells[1][cracked]] = True
-        labels, _ = ndimage.label(image, structure=_EIGHT)
+        labels, _ = ndimage.label(self._image(cracked), structure=_EIGHT)
         return labels[self.cells[0], self.cells[1]] * cracked
 
     def _crack_quiet(self, cracked: np.ndarray | None, t: float) -> bool:

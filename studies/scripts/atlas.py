@@ -552,11 +552,17 @@ def _convergence(p: Page, d: Data) -> None:
              "initiation change (°)", "order", "converged"], rows)  # fmt: skip
 
 
+#: A paper claim "A better than B" by the verdict between A and B (pdfail.analysis.bands.verdict).
+CLAIM_STATUS = {1: "checked", -1: "refuted", 0: NOT_DISCRIMINATED}
+
+
 def _pair(d: Data, case: str, a: str, b: str, metric: str = "mean_deviation_mm") -> str:
-    va, ba = d.band(case, a, metric)
-    vb, bb = d.band(case, b, metric)
-    v = verdict(va, ba, vb, bb)
-    return {1: "checked", -1: "refuted", 0: NOT_DISCRIMINATED}[v]
+    return CLAIM_STATUS[verdict(*d.band(case, a, metric), *d.band(case, b, metric))]
+
+
+def _claim(a: pd.Series, b: pd.Series) -> str:
+    """The status of "a better than b" from two rows with ``value`` and ``band`` (families.csv)."""
+    return CLAIM_STATUS[verdict(a["value"], a["band"], b["value"], b["band"])]
 
 
 def _claims(p: Page, d: Data) -> None:
@@ -607,33 +613,27 @@ def _claims(p: Page, d: Data) -> None:
         if (title, "mnsc") not in fam.index or (title, "critical_stretch") not in fam.index:
             continue
         a, b = fam.loc[(title, "mnsc")], fam.loc[(title, "critical_stretch")]
-        v = verdict(a["value"], a["band"], b["value"], b["band"])
         rows.append(
             [
                 f"Conclusions: better than critical stretch on mixed-mode experiments ({title} family)",
-                {1: "checked", -1: "refuted", 0: NOT_DISCRIMINATED}[v],
+                _claim(a, b),
                 f"mean deviation over the family: MNSC {p.num(a['value'])} ± {p.num(a['band'])} mm, critical "
                 f"stretch {p.num(b['value'])} ± {p.num(b['band'])} mm",
             ]
         )
     for title, cases, _ in FAMILIES[:2]:
-        m_err = [d.band(c, "mnsc", "initiation_angle_error_deg") for c in cases]
-        c_err = [d.band(c, "critical_stretch", "initiation_angle_error_deg") for c in cases]
-        if not all(math.isfinite(v) for v, _ in m_err + c_err):
+        onset = family_frame(d.bands, {title: list(cases)}, "initiation_angle_error_deg").set_index("criterion")
+        if not all(c in onset.index and math.isfinite(onset.loc[c, "value"]) for c in ("mnsc", "critical_stretch")):
             rows.append([f"Conclusions: captures the onset slope ({title})", "not checkable",
                          "the references give no initiation angle for every case"])  # fmt: skip
             continue
-        mv = sum(abs(v) for v, _ in m_err) / len(m_err)
-        mb = sum(b for _, b in m_err) / len(m_err)
-        cv = sum(abs(v) for v, _ in c_err) / len(c_err)
-        cb = sum(b for _, b in c_err) / len(c_err)
-        v = verdict(mv, mb, cv, cb)
+        a, b = onset.loc["mnsc"], onset.loc["critical_stretch"]
         rows.append(
             [
                 f"Conclusions: captures the onset slope better than critical stretch ({title})",
-                {1: "checked", -1: "refuted", 0: NOT_DISCRIMINATED}[v],
-                f"initiation angle error: MNSC {p.num(mv, '.1f')} ± {p.num(mb, '.1f')}°, critical stretch "
-                f"{p.num(cv, '.1f')} ± {p.num(cb, '.1f')}°",
+                _claim(a, b),
+                f"initiation angle error: MNSC {p.num(a['value'], '.1f')} ± {p.num(a['band'], '.1f')}°, critical "
+                f"stretch {p.num(b['value'], '.1f')} ± {p.num(b['band'], '.1f')}°",
             ]
         )
     p.table(["claim", "status", "numbers"], rows)
