@@ -27,121 +27,86 @@ STRIP_LENGTH = 64
 MIN_STRIP = 8
 
 
-@nb.njit(cache=True, inline="always")
-def _intact(i, row_ptr, alive, scf, use_scf, scf_ref):
-    for k in range(row_ptr[i], row_ptr[i + 1]):
-        if not alive[k] or (use_scf and scf[k] != scf_ref):
-            return False
-    return True
+#: rows per chunk of the per-bond comparisons of :func:`_classify` (bounds its temporaries on large models)
+CHUNK_ROWS = 1 << 16
 
 
-@nb.njit(cache=True, inline="always")
-def _same_shape(i, j, row_ptr, col, sid):
-    """Rows i and j have the same stencil ids and the same neighbour offsets (col - node)."""
-    a, b = row_ptr[i], row_ptr[j]
-    if row_ptr[i + 1] - a != row_ptr[j + 1] - b:
-        return False
-    for q in range(row_ptr[i + 1] - a):
-        if sid[a + q] != sid[b + q] or col[a + q] - i != col[b + q] - j:
-            return False
-    return True
-
-
-@nb.njit(cache=True, inline="always")
-def _has_pattern(i, p, row_ptr, col, sid, NS, SID, D):
-    """Row i has pattern p's length, stencil ids and neighbour offsets."""
-    a = row_ptr[i]
-    m = row_ptr[i + 1] - a
-    if NS[p] != m:
-        return False
-    for q in range(m):
-        if SID[p, q] != sid[a + q] or D[p, q] != col[a + q] - i:
-            return False
-    return True
-
-
-@nb.njit(cache=True)
-def _add_pattern(i, P, row_ptr, col, sid, NS, SID, D):
-    """Store row i's shape as pattern P, doubling the tables when full; returns the tables."""
-    if len(NS) == P:
-        # element loops, not slice assignments: a slice assignment compiles numba's broadcasting checks and
-        # their error-message formatting, which took most of this function's compile time (measured)
-        NS2 = np.zeros(2 * P, np.int64)
-        SID2 = np.zeros((2 * P, SID.shape[1]), np.int64)
-        D2 = np.zeros((2 * P, D.shape[1]), np.int64)
-        for r in range(P):
-            NS2[r] = NS[r]
-            for q in range(SID.shape[1]):
-                SID2[r, q] = SID[r, q]
-                D2[r, q] = D[r, q]
-        NS, SID, D = NS2, SID2, D2
-    a = row_ptr[i]
-    m = row_ptr[i + 1] - a
-    NS[P] = m
-    for q in range(m):
-        SID[P, q] = sid[a + q]
-        D[P, q] = col[a + q] - i
-    return NS, SID, D
-
-
-@nb.njit(cache=True)
-def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, strip_length, gy):
-    """Sequential scan: (strip start, length, pattern; pattern tables: row length, stencil ids, offsets;
-    node -> strip). A node starts a strip only when the next node has the same row shape, so the lone nodes of
-    a left or right boundary band do not use up patterns. The last pattern is reused when it fits (the
-    interior after a band row, say)."""
+def _row_flags(row_ptr, col, sid, alive, scf, use_scf, scf_ref):
+    """(ok, same_next) per node: ``ok`` = a non-empty row whose bonds are all intact (and carry ``scf_ref``
+    with surface correction); ``same_next[i]`` = row i + 1 has row i's stencil ids and neighbour offsets
+    (col - node). Numpy over chunks of rows, so nothing is compiled."""
     n = len(row_ptr) - 1
-    NS = np.zeros(16, np.int64)
-    SID = np.zeros((16, S), np.int64)
-    D = np.zeros((16, S), np.int64)
-    P = 0
-    start = np.empty(n, np.int64)
-    length = np.empty(n, np.int64)
-    pattern = np.empty(n, np.int64)
+    L = np.diff(row_ptr)
+    ok = L > 0
+    same = np.zeros(n, bool)
+    same[:-1] = L[:-1] == L[1:]
+    for r0 in range(0, n, CHUNK_ROWS):
+        r1 = min(n, r0 + CHUNK_ROWS)
+        a, b = int(row_ptr[r0]), int(row_ptr[r1])
+        if a == b:
+            continue
+        rows = np.repeat(np.arange(r0, r1), L[r0:r1])
+        bad = alive[a:b] == 0
+        if use_scf:
+            bad |= scf[a:b] != scf_ref
+        ok[rows[bad]] = False
+        # bond k of row i against bond k + L_i: the same position of row i + 1 when the rows are equally long
+        k = np.arange(a, b)
+        cand = same[rows]
+        kk, ii = k[cand], rows[cand]
+        kn = kk + L[ii]
+        differ = (sid[kk] != sid[kn]) | (col[kn].astype(np.int64) != col[kk].astype(np.int64) + 1)
+        same[ii[differ]] = False
+    return ok, same
+
+
+def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, strip_length, gy):
+    """(strip start, length, pattern; pattern tables: row length, stencil ids, offsets; node -> strip).
+
+    A *chain* is a run of consecutive nodes, each intact and with the next one's grid row and row shape; a chain
+    is cut into strips of at most ``strip_length`` nodes, all with the pattern of the chain's first row. A node
+    with no such neighbour starts no strip, so the lone nodes of a left or right boundary band do not use up
+    patterns. The last pattern is reused when it fits (the interior after a band row, say)."""
+    n = len(row_ptr) - 1
+    ok, same = _row_flags(row_ptr, col, sid, alive, scf, use_scf, scf_ref)
+    link = np.zeros(n, bool)  # node i and node i + 1 belong to one chain
+    link[:-1] = ok[:-1] & ok[1:] & same[:-1] & (gy[:-1] == gy[1:])
+    first = np.flatnonzero(link & ~np.concatenate(([False], link[:-1])))
+    last = np.flatnonzero(link & ~np.concatenate((link[1:], [False]))) + 1
+    NS, SID, D = [], [], []
+    starts, lengths, patterns = [], [], []
+    for i0, i1 in zip(first.tolist(), last.tolist(), strict=True):
+        a, b = int(row_ptr[i0]), int(row_ptr[i0 + 1])
+        ids = sid[a:b].astype(np.int64)
+        offs = col[a:b].astype(np.int64) - i0
+        known = (
+            NS and NS[-1] == b - a and np.array_equal(SID[-1][: b - a], ids) and np.array_equal(D[-1][: b - a], offs)
+        )
+        if not known:
+            NS.append(b - a)
+            SID.append(np.zeros(S, np.int64))
+            D.append(np.zeros(S, np.int64))
+            SID[-1][: b - a] = ids
+            D[-1][: b - a] = offs
+        s = np.arange(i0, i1 + 1, strip_length)
+        starts.append(s)
+        lengths.append(np.minimum(strip_length, i1 + 1 - s))
+        patterns.append(np.full(len(s), len(NS) - 1, np.int64))
+    start = np.concatenate(starts).astype(np.int64) if starts else np.zeros(0, np.int64)
+    length = np.concatenate(lengths).astype(np.int64) if lengths else np.zeros(0, np.int64)
+    pattern = np.concatenate(patterns) if patterns else np.zeros(0, np.int64)
     node_strip = np.full(n, -1, np.int32)
-    R = 0
-    last = -2  # last node added to strip R - 1
-    for i in range(n):
-        if row_ptr[i + 1] == row_ptr[i] or not _intact(i, row_ptr, alive, scf, use_scf, scf_ref):
-            continue
-        cont = R > 0 and last == i - 1 and gy[last] == gy[i] and _same_shape(last, i, row_ptr, col, sid)
-        if cont and length[R - 1] < strip_length:
-            length[R - 1] += 1
-            node_strip[i] = R - 1
-            last = i
-            continue
-        if cont:  # a full strip ends: the next one continues the pattern
-            cur = pattern[R - 1]
-        elif (
-            i + 1 < n
-            and gy[i + 1] == gy[i]
-            and _same_shape(i, i + 1, row_ptr, col, sid)
-            and _intact(i + 1, row_ptr, alive, scf, use_scf, scf_ref)
-        ):
-            if P > 0 and _has_pattern(i, P - 1, row_ptr, col, sid, NS, SID, D):
-                cur = P - 1
-            else:
-                NS, SID, D = _add_pattern(i, P, row_ptr, col, sid, NS, SID, D)
-                cur = P
-                P += 1
-        else:
-            continue
-        start[R] = i
-        length[R] = 1
-        pattern[R] = cur
-        node_strip[i] = R
-        R += 1
-        last = i
-    P = max(P, 1)
-    return (
-        start[:R].copy(),
-        length[:R].copy(),
-        pattern[:R].copy(),
-        NS[:P].copy(),
-        SID[:P].copy(),
-        D[:P].copy(),
-        node_strip,
-    )
+    if len(start):
+        node_strip[np.repeat(start, length) + _ranks(length)] = np.repeat(np.arange(len(start), dtype=np.int32), length)
+    if not NS:  # the kernels index pattern 0 even when no strip uses it
+        NS, SID, D = [0], [np.zeros(S, np.int64)], [np.zeros(S, np.int64)]
+    return start, length, pattern, np.array(NS, np.int64), np.array(SID), np.array(D), node_strip
+
+
+def _ranks(length):
+    """0, 1, ..., length[r] - 1 for every r, concatenated."""
+    ends = np.cumsum(length)
+    return np.arange(int(ends[-1])) - np.repeat(ends - length, length)
 
 
 @nb.njit(cache=True)

@@ -200,3 +200,75 @@ def test_simulation_runs_is_a_deprecated_alias_of_strips():
     sim = Simulation(plate(), None, None, dt=1e-8)
     with pytest.warns(DeprecationWarning, match="Simulation.strips"):
         assert sim.runs is sim.strips
+
+
+def scan_partition(row_ptr, col, sid, alive, scf, use_scf, scf_ref, strip_length, gy):
+    """The partition rule node by node (plain Python, small models only): a node extends the strip of the node
+    before it when both are intact, on one grid row and of one row shape (a full strip starts a new one with the
+    same pattern); otherwise it starts a strip when the next node matches it that way, reusing the last pattern
+    when its row has it. Returns (start, length, pattern, [(row length, ids, offsets)])."""
+    def intact(i):
+        ks = range(row_ptr[i], row_ptr[i + 1])
+        return len(ks) > 0 and all(alive[k] and not (use_scf and scf[k] != scf_ref) for k in ks)
+
+    def shape(i):
+        ks = range(row_ptr[i], row_ptr[i + 1])
+        return [int(sid[k]) for k in ks], [int(col[k]) - i for k in ks]
+
+    n = len(row_ptr) - 1
+    start, length, pattern, patterns = [], [], [], []
+    last = -2
+    for i in range(n):
+        if not intact(i):
+            continue
+        if last == i - 1 and gy[last] == gy[i] and shape(last) == shape(i):
+            if length[-1] < strip_length:
+                length[-1] += 1
+                last = i
+                continue
+            cur = pattern[-1]
+        elif i + 1 < n and gy[i + 1] == gy[i] and intact(i + 1) and shape(i) == shape(i + 1):
+            if not (patterns and patterns[-1] == shape(i)):
+                patterns.append(shape(i))
+            cur = len(patterns) - 1
+        else:
+            continue
+        start.append(i)
+        length.append(1)
+        pattern.append(cur)
+        last = i
+    return start, length, pattern, patterns
+
+
+@pytest.mark.parametrize("body", sorted(BODIES))
+@pytest.mark.parametrize("strip_length", [64, 5])
+def test_partition_follows_the_node_by_node_rule(body, strip_length, monkeypatch):
+    """The vectorised partition (with several row chunks) equals the rule applied node by node, also after bonds
+    broke here and there and with surface-correction factors that differ from the interior's."""
+    import pdfail.solver.fast_path as fp
+
+    monkeypatch.setattr(fp, "CHUNK_ROWS", 37)
+    model = plate(m=3.0, **BODIES[body])
+    d = model.disc
+    rng = np.random.default_rng(3)
+    alive = d.alive0.copy()
+    alive[rng.choice(len(alive), len(alive) // 200, replace=False)] = 0
+    scf = np.ones(len(alive), np.float32)  # per-bond factors, some unlike the interior's
+    scf[rng.choice(len(scf), len(scf) // 100, replace=False)] = 1.25
+    ref = np.float32(1.0)
+    for use_scf in (False, True):
+        got = fp._classify(d.row_ptr, d.col, d.sid, alive, scf, use_scf, ref, len(d.stencil.length), strip_length,
+                           np.ascontiguousarray(d.grid[:, 1]))
+        start, length, pattern, patterns = scan_partition(d.row_ptr, d.col, d.sid, alive, scf, use_scf, ref,
+                                                          strip_length, d.grid[:, 1])
+        assert len(start) > 10
+        assert got[0].tolist() == start and got[1].tolist() == length and got[2].tolist() == pattern
+        assert len(got[3]) == len(patterns)
+        for p, (ids, offs) in enumerate(patterns):
+            m = int(got[3][p])
+            assert m == len(ids) and got[4][p][:m].tolist() == ids and got[5][p][:m].tolist() == offs
+            assert not got[4][p][m:].any() and not got[5][p][m:].any()
+        expect = np.full(d.n_nodes, -1)
+        for r, (a, n) in enumerate(zip(start, length)):
+            expect[a:a + n] = r
+        assert np.array_equal(got[6], expect) and got[6].dtype == np.int32
