@@ -4,7 +4,8 @@
 # steps span the explicit run's end time T; each grip's prescribed velocity (0.0707 m/s per component, ramped over
 # 0.5 ms) becomes its displacement at the pseudo-time k T / N (0.0707 m/s x (t - 0.25 ms) after the ramp; 0.194 mm
 # at T = 3 ms). No mass damping (the relaxation chooses its own); failure is evaluated at each converged state,
-# re-equilibrated up to 200 times per step. time: is kept only to define T. Pseudo-times are not physical:
+# re-equilibrated up to 200 times per step. time: defines T
+# and keeps the explicit case's stop rules (read in pseudo-time, per load step). Pseudo-times are not physical:
 # initiation times and tip speeds of the path analysis mean nothing for this variant. Compared with dlsp_a30.yaml
 # in docs/quasi-static.md.
 name: dlsp_a30_adr
@@ -22,7 +23,7 @@ precracks:
 boundary_conditions:
   - {type: velocity, set: grip_ur, component: both, value: 0.0707107, function: {type: ramp, t_ramp: 5.0e-4}}
   - {type: velocity, set: grip_ll, component: both, value: -0.0707107, function: {type: ramp, t_ramp: 5.0e-4}}
-time: {end_time: 0.003, safety: 0.8}
+time: {end_time: 0.003, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.1, every_tip_reaches_boundary: true, crack_quiet: 5.0e-4}}
 criterion: {name: critical_stretch, params: {}}
 solver: {type: adr, load_steps: 200, tolerance: 1.0e-4, max_reequilibrations: 200}
-output: {snapshots: 200}
+output: {snapshots: 200, load: {set: grip_ur, component: y}}

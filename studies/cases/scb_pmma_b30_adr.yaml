@@ -4,7 +4,8 @@
 # controlled load steps span the explicit run's end time T; the load point's prescribed velocity (-0.2 m/s, ramped
 # over 0.2 ms) becomes its displacement at the pseudo-time k T / N (0.2 m/s x (t - 0.1 ms) after the ramp; 1.18 mm
 # at T = 6 ms). No mass damping (the relaxation chooses its own); failure is evaluated at each converged state,
-# re-equilibrated up to 200 times per step. time: is kept only to define T. Pseudo-times are not physical:
+# re-equilibrated up to 200 times per step. time: defines T
+# and keeps the explicit case's stop rules (read in pseudo-time, per load step). Pseudo-times are not physical:
 # initiation times and tip speeds of the path analysis mean nothing for this variant. Compared with
 # scb_pmma_b30.yaml in docs/quasi-static.md.
 name: scb_pmma_b30_adr
@@ -24,7 +25,7 @@ boundary_conditions:
   - {type: roller, set: support_left, component: y}
   - {type: roller, set: support_right, component: y}
   - {type: velocity, set: load, component: y, value: -0.2, function: {type: ramp, t_ramp: 2.0e-4}}
-time: {end_time: 6.0e-3, safety: 0.8}
+time: {end_time: 6.0e-3, safety: 0.8, stop: {after_peak_quiet: 2.0e-4, drop_fraction: 0.5, crack_reaches_boundary: true, every_tip_reaches_boundary: true}}
 criterion: {name: critical_stretch, params: {}}
 solver: {type: adr, load_steps: 200, tolerance: 1.0e-4, max_reequilibrations: 200}
 output: {snapshots: 200}
