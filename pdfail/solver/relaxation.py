@@ -45,10 +45,14 @@ from dataclasses import asdict, dataclass
 
 import numba as nb
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..errors import UnstableError
 from ..model.bond_expressions import dilatation_coefficient, theta_from_sum, unit_vector
+from ..model.bond_index import bonds_of, sources_of
 from ..model.lps import Model
+from .kernels import csr
+from .kernels.arguments import State
 from .loading import Constraint, DirectedConstraint
 from .simulation import Simulation
 
@@ -67,13 +71,16 @@ class ADRSettings:
     """``load_steps`` N; ``tolerance`` on the relative residual; ``max_iterations`` per equilibrium solve;
     ``max_reequilibrations`` (>= 1): criterion evaluations that break bonds, each followed by a re-equilibration,
     per load step; ``cascade_factor``: the re-equilibrations between two criterion evaluations of a running
-    crack stop at ``cascade_factor x tolerance`` (1: every state at ``tolerance``)."""
+    crack stop at ``cascade_factor x tolerance`` (1: every state at ``tolerance``); ``local_radius``: they move
+    only the nodes within this many horizons of the ends of the bonds just broken, the rest held (0: the whole
+    body)."""
 
     load_steps: int
     tolerance: float = 1e-4
     max_iterations: int = 100_000
     max_reequilibrations: int = 50
     cascade_factor: float = 10.0
+    local_radius: float = 3.0
 
     @property
     def cascade_tolerance(self) -> float:
@@ -163,6 +170,20 @@ def fictitious_density(model: Model, alive: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------- the iteration
+@nb.njit(inline="always", cache=True)
+def _local_stiffness(F, F_old, lam, v):
+    """¹K_ii = -(F^n - F^{n-1}) / (λ_i Δt v^{n-1/2}) of one degree of freedom (Kilic & Madenci 2010, eq. 18)."""
+    return -(F - F_old) / (lam * v)
+
+
+@nb.njit(inline="always", cache=True)
+def _velocity(F, v, lam, c, first):
+    """v^{n+1/2} of one free degree of freedom (Kilic & Madenci 2010, eqs. 19-20; Δt = 1)."""
+    if first:
+        return 0.5 * F / lam
+    return ((2.0 - c) * v + 2.0 * F / lam) / (2.0 + c)
+
+
 @nb.njit(parallel=True, cache=True)
 def _measure(f, bx, by, f_old, v, u, lam, free, part):
     """Per chunk: Σ u ¹K u, Σ u², Σ F² over the free DOFs, Σ F_ext² (body forces free, reactions prescribed)."""
@@ -178,7 +199,7 @@ def _measure(f, bx, by, f_old, v, u, lam, free, part):
                     ext += b * b
                     den += u[d, i] * u[d, i]
                     if v[d, i] != 0.0:
-                        num += -(F - f_old[d, i]) / (lam[i] * v[d, i]) * u[d, i] * u[d, i]
+                        num += _local_stiffness(F, f_old[d, i], lam[i], v[d, i]) * u[d, i] * u[d, i]
                 else:
                     ext += F * F
         part[c, 0] = num
@@ -194,10 +215,37 @@ def _advance(f, bx, by, f_old, v, u, lam, free, c, first):
         for d in range(2):
             F = f[d, i] + (bx[i] if d == 0 else by[i])
             if free[d, i]:
-                if first:
-                    v[d, i] = 0.5 * F / lam[i]
-                else:
-                    v[d, i] = ((2.0 - c) * v[d, i] + 2.0 * F / lam[i]) / (2.0 + c)
+                v[d, i] = _velocity(F, v[d, i], lam[i], c, first)
+                u[d, i] += v[d, i]
+            f_old[d, i] = F
+
+
+@nb.njit(cache=True)
+def _measure_nodes(nodes, f, bx, by, f_old, v, u, lam, free, out):
+    """:func:`_measure` over the free DOFs of the listed nodes, in their order (serial): out = (Σ u ¹K u, Σ u²,
+    Σ F²)."""
+    num = den = res = 0.0
+    for i in nodes:
+        for d in range(2):
+            if free[d, i]:
+                F = f[d, i] + (bx[i] if d == 0 else by[i])
+                res += F * F
+                den += u[d, i] * u[d, i]
+                if v[d, i] != 0.0:
+                    num += _local_stiffness(F, f_old[d, i], lam[i], v[d, i]) * u[d, i] * u[d, i]
+    out[0] = num
+    out[1] = den
+    out[2] = res
+
+
+@nb.njit(cache=True)
+def _advance_nodes(nodes, f, bx, by, f_old, v, u, lam, free, c, first):
+    """:func:`_advance` of the listed nodes only (the others are held)."""
+    for i in nodes:
+        for d in range(2):
+            F = f[d, i] + (bx[i] if d == 0 else by[i])
+            if free[d, i]:
+                v[d, i] = _velocity(F, v[d, i], lam[i], c, first)
                 u[d, i] += v[d, i]
             f_old[d, i] = F
 
@@ -282,8 +330,16 @@ class Relaxation:
         self.du = np.zeros((2, n))  # the previous step's elastic increment on the free DOFs (predictor)
         self.lam = fictitious_density(sim.model, sim.alive)
         self._part = np.zeros((max(1, -(-n // CHUNK)), 4))
-        self.iterations = 0  # total over the run
+        self.iterations = 0  # total over the run (whole-body iterations)
+        self.local_iterations = 0  # total of the local relaxations (:meth:`equilibrate_near`)
         self.reequilibrations = 0
+        # local relaxation: not with a criterion that keeps the bond work (it accrues on every force pass)
+        work = "bond_work" in sim.needs or "node_work" in sim.needs
+        self.local = settings.local_radius > 0 and not work
+        self._tree: cKDTree | None = None  # of the node positions, built at the first local relaxation
+        self._state = State(sim.u[0], sim.u[1], sim.alive, sim.p, sim.q)
+        self._no_stretch, self._no_extremes = np.zeros(1, np.float32), np.zeros((2, 1))
+        self._sums = np.zeros(3)
         self.residual = 0.0  # of the last solve
         self.ext_peak = 0.0  # largest external force norm of the converged states (convergence reference)
         self._c = 0.0
@@ -365,6 +421,54 @@ class Relaxation:
             "solver.max_iterations or solver.load_steps"
         )
 
+    def patch(self, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(moving, halo): the nodes within ``local_radius`` horizons of the nodes ``ends`` (sorted, int64), and
+        those with their families, whose dilatation the moving nodes' forces read."""
+        disc = self.sim.model.disc
+        if self._tree is None:
+            self._tree = cKDTree(disc.x)
+        near = self._tree.query_ball_point(disc.x[ends], self.settings.local_radius * disc.horizon)
+        moving = np.unique(np.concatenate([np.asarray(k, np.int64) for k in near]))
+        ks, _ = bonds_of(moving, disc.row_ptr)
+        halo = np.unique(np.concatenate([moving, disc.col[ks].astype(np.int64)]))
+        return moving, halo
+
+    def _local_forces(self, moving: np.ndarray, halo: np.ndarray) -> None:
+        """The internal forces of the ``moving`` nodes at the current u (CSR kernels; the dilatation of ``halo``)."""
+        sim, m = self.sim, self.sim.model
+        csr.dilatation(halo, m.bonds, m.tables, m.constants, self._state, sim.theta)
+        csr.force_state_coefficients(sim.theta, m.constants, sim.p, sim.q)
+        csr.force(moving, m.bonds, m.tables, m.constants, self._state, sim.f, self._no_stretch, self._no_extremes)
+
+    def equilibrate_near(self, ends: np.ndarray, tolerance: float) -> int:
+        """ADR of the nodes near ``ends`` (:meth:`patch`), all others held, from zero fictitious velocity until
+        their residual is <= ``tolerance`` x the last converged reference; returns the iterations (counted in
+        ``local_iterations``). The forces elsewhere are stale until the next force pass.
+
+        Raises :class:`NotConvergedError` after ``max_iterations``."""
+        sim, s = self.sim, self.settings
+        ld = sim.loading
+        moving, halo = self.patch(ends)
+        self.v[:, moving] = 0.0
+        ref = self.ext_peak
+        res = math.inf
+        for it in range(s.max_iterations + 1):
+            self._local_forces(moving, halo)
+            _measure_nodes(moving, sim.f, ld.bx, ld.by, self.f_old, self.v, sim.u, self.lam, self.free, self._sums)
+            res = math.sqrt(self._sums[2])
+            if res <= tolerance * ref:
+                self.local_iterations += it
+                return it
+            if not math.isfinite(res) or it == s.max_iterations:
+                break
+            c = 0.0 if it == 0 else damping_coefficient(self._sums[0], self._sums[1])
+            _advance_nodes(moving, sim.f, ld.bx, ld.by, self.f_old, self.v, sim.u, self.lam, self.free, c, it == 0)
+        raise NotConvergedError(
+            f"adr: load step {self.step + 1}: the relaxation near the new crack faces did not converge within "
+            f"{s.max_iterations} iterations (residual {res / ref if ref > 0 else math.inf:.3g} > tolerance "
+            f"{tolerance:g})"
+        )
+
     def drive(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """The loading's amplitudes at pseudo-time t, each weighted by the root of its node count: (constraints'
         prescribed displacements, loads' body forces)."""
@@ -398,9 +502,15 @@ class Relaxation:
         self.du = np.where(self.free == 1, sim.u - u_now, 0.0)
         reeq, converged = 0, True  # converged: at the full tolerance
         while sim.criterion is not None and reeq < s.max_reequilibrations:
+            alive = sim.alive.copy() if self.local else None
             if sim.apply_criterion() > 0:
                 self.lam = fictitious_density(sim.model, sim.alive)  # crack faces change the stiffness bound
-                iters += self.equilibrate(s.cascade_tolerance)
+                if alive is not None:
+                    ks = np.flatnonzero(alive != sim.alive)
+                    ends = np.unique(np.concatenate([sources_of(ks, sim.model.disc.row_ptr), sim.model.disc.col[ks]]))
+                    self.equilibrate_near(ends, s.cascade_tolerance)
+                else:
+                    iters += self.equilibrate(s.cascade_tolerance)
                 reeq += 1
                 converged = False
             elif not converged:
@@ -428,6 +538,7 @@ class Relaxation:
             **asdict(self.settings),
             "load_steps_done": self.step,
             "iterations": self.iterations,
+            "local_iterations": self.local_iterations,
             "reequilibrations": self.reequilibrations,
         }
 
@@ -436,7 +547,7 @@ class Relaxation:
         """What a restart needs beyond the simulation's state (at a load-step boundary)."""
         return {
             "du": self.du.copy(),
-            "counters": np.array([self.iterations, self.reequilibrations], np.int64),
+            "counters": np.array([self.iterations, self.reequilibrations, self.local_iterations], np.int64),
             "norms": np.array([self.residual, self.ext_peak]),
         }
 
@@ -447,6 +558,7 @@ class Relaxation:
             self.du[:] = state["du"]
         else:
             self.du[:] = np.where(self.free == 1, self.sim.u - state["u_prev"], 0.0)
-        self.iterations, self.reequilibrations = (int(x) for x in state["counters"])
+        counters = [int(x) for x in state["counters"]] + [0]  # pdfail 0.3.0 kept no local count
+        self.iterations, self.reequilibrations, self.local_iterations = counters[:3]
         self.residual, self.ext_peak = (float(x) for x in state["norms"])
         self.lam = fictitious_density(self.sim.model, self.sim.alive)
