@@ -1,11 +1,12 @@
 """The adr solver in a case run: the relaxation driver of a built case, reactions, and the load-step history.
 
 One history row per converged load step (the load-displacement curve), written to ``history.csv``: ``step``,
-``time_s`` (the step's pseudo-time), ``iterations``, ``residual`` (relative), ``reequilibrations``,
-``bound_reached``; for each node set of the history (:func:`pdfail.execution.history.history_set_names`) the mean
-displacement ``<set>.ux_m``, ``<set>.uy_m`` and the force the outside exerts on the body through it,
-``<set>.fx_N``, ``<set>.fy_N`` (the reaction on prescribed components, the same columns and sign convention as
-the explicit solver's history, :mod:`pdfail.solver.observables`); then ``strain_energy_J``,
+``time_s`` (the step's pseudo-time), ``iterations`` (of the whole body; the local relaxations of a running crack
+are counted in the manifest's ``adr`` block), ``residual`` (relative), ``reequilibrations``, ``bound_reached``;
+for each node set of the history (:func:`pdfail.execution.history.history_set_names`) the mean displacement
+``<set>.ux_m``, ``<set>.uy_m`` and the force the outside exerts on the body through it, ``<set>.fx_N``,
+``<set>.fy_N`` (the reaction on prescribed components, the same columns and sign convention as the explicit
+solver's history, :mod:`pdfail.solver.observables`); then ``strain_energy_J``,
 ``external_work_J`` (the trapezoidal work of the set forces over the load steps' mean displacements, exact for
 grips that move rigidly), ``broken_bond_energy_J``, ``energy_residual_J`` (W - (U - U_0 + E_b)) and
 ``broken_pairs``. Kinetic energy and damping loss are those of fictitious dynamics and are left out.

@@ -33,7 +33,10 @@ it breaks bonds (at most ``max_reequilibrations`` times per load step) the state
 looser ``cascade_tolerance`` and the criterion evaluated again; when it breaks nothing at such a state, the state
 is equilibrated to ``tolerance`` and the criterion evaluated once more. So every recorded state is converged to
 ``tolerance`` and the criterion has been evaluated there; only the intermediate states of a running crack are
-held to the looser tolerance.
+held to the looser tolerance. Those re-equilibrations move only the nodes within ``local_radius`` horizons of the
+ends of the bonds just broken (the rest held; forces of the patch by the CSR kernels, the dilatation of its
+families), so that a running crack costs iterations over a patch rather than over the body; with a criterion
+that keeps the bond work (it accrues on every force pass) and with ``local_radius`` 0 they relax the whole body.
 Reductions are summed in fixed chunks, so the iterates do not depend on the thread count.
 """
 

@@ -270,3 +270,36 @@ def test_fast_path_and_csr_kernels_give_the_same_iterates():
     assert np.abs(b0 - b1).max() < 1e-6 * scale
     assert n0 == n1 > 0 and np.array_equal(a0, a1)
     assert np.abs(u0 - u1).max() < 1e-6 * scale
+
+
+def test_local_relaxation_moves_only_the_patch_and_reaches_its_tolerance():
+    """After the bonds of a node break, :meth:`Relaxation.equilibrate_near` moves only the nodes within
+    ``local_radius`` horizons of the broken bonds' ends, and a whole-body force pass at its state finds their
+    residual below the tolerance (the patch's CSR force pass is the body's)."""
+    model = plate(40, 20)
+    d = model.disc
+    y = d.x[:, 1]
+    top, bottom = np.flatnonzero(y > 19e-3), np.flatnonzero(y < 1e-3)
+    U = 1e-7
+    loading = Loading(d.n_nodes, [Constraint(top, 1, "displacement", U), Constraint(bottom, 1, "displacement", -U)], [])
+    sim = Simulation(model, loading, dt=1.0)
+    relax = Relaxation(sim, ADRSettings(1, tolerance=1e-8, local_radius=2.0), end_time=1.0)
+    relax.load_step()
+    centre = int(np.argmin(np.hypot(d.x[:, 0] - 20e-3, y - 10e-3)))
+    row = np.arange(d.row_ptr[centre], d.row_ptr[centre + 1])
+    into = np.flatnonzero(d.col == centre)
+    alive = sim.alive.copy()
+    alive[row], alive[into] = 0, 0
+    sim.set_alive(alive)
+    relax.lam = fictitious_density(model, sim.alive)
+    ends = np.unique(np.concatenate([[centre], d.col[row]])).astype(np.int64)
+    before = sim.u.copy()
+    assert relax.equilibrate_near(ends, 1e-6) > 0
+    moved = np.flatnonzero(np.abs(sim.u - before).max(axis=0) > 0)
+    reach = np.min(np.hypot(*(d.x[moved][:, None, :] - d.x[ends][None, :, :]).transpose(2, 0, 1)), axis=1)
+    assert len(moved) > 0 and reach.max() <= 2.0 * d.horizon * (1 + 1e-9)
+    moving, _ = relax.patch(ends)
+    sim.compute_forces()
+    F = (sim.f + np.stack([loading.bx, loading.by]))[:, moving] * relax.free[:, moving]
+    assert np.sqrt((F * F).sum()) <= 1.0001e-6 * relax.ext_peak
+    assert relax.local_iterations > 0
