@@ -35,8 +35,10 @@ is equilibrated to ``tolerance`` and the criterion evaluated once more. So every
 ``tolerance`` and the criterion has been evaluated there; only the intermediate states of a running crack are
 held to the looser tolerance. Those re-equilibrations move only the nodes within ``local_radius`` horizons of the
 ends of the bonds just broken (the rest held; forces of the patch by the CSR kernels, the dilatation of its
-families), so that a running crack costs iterations over a patch rather than over the body; with a criterion
-that keeps the bond work (it accrues on every force pass) and with ``local_radius`` 0 they relax the whole body.
+families), so that a running crack costs iterations over a patch rather than over the body; when the criterion
+breaks nothing at such a local state, the whole body is equilibrated to ``cascade_tolerance`` and the criterion
+evaluated there before the state is taken to ``tolerance``. With a criterion that keeps the bond work (it accrues
+on every force pass) and with ``local_radius`` 0 the re-equilibrations relax the whole body.
 Reductions are summed in fixed chunks, so the iterates do not depend on the thread count.
 """
 
@@ -63,6 +65,8 @@ from .simulation import Simulation
 CHUNK = 4096
 #: cap of the damping coefficient (2 - c must stay > 0 in the update)
 C_MAX = 1.9
+#: what a load step's current state is converged to (:meth:`Relaxation.load_step`)
+_FULL, _CASCADE, _LOCAL = 0, 1, 2
 
 
 class NotConvergedError(UnstableError):
@@ -503,7 +507,9 @@ class Relaxation:
         self.prescribe(t)
         iters = self.equilibrate()
         self.du = np.where(self.free == 1, sim.u - u_now, 0.0)
-        reeq, converged = 0, True  # converged: at the full tolerance
+        # the current state: whole body at the tolerance (FULL), at the cascade tolerance (CASCADE), or only the
+        # nodes near the last broken bonds relaxed (LOCAL)
+        reeq, state = 0, _FULL
         while sim.criterion is not None and reeq < s.max_reequilibrations:
             alive = sim.alive.copy() if self.local else None
             if sim.apply_criterion() > 0:
@@ -512,16 +518,20 @@ class Relaxation:
                     ks = np.flatnonzero(alive != sim.alive)
                     ends = np.unique(np.concatenate([sources_of(ks, sim.model.disc.row_ptr), sim.model.disc.col[ks]]))
                     self.equilibrate_near(ends, s.cascade_tolerance)
+                    state = _LOCAL
                 else:
                     iters += self.equilibrate(s.cascade_tolerance)
+                    state = _CASCADE
                 reeq += 1
-                converged = False
-            elif not converged:
+            elif state == _LOCAL:
+                iters += self.equilibrate(s.cascade_tolerance)
+                state = _CASCADE
+            elif state == _CASCADE:
                 iters += self.equilibrate()
-                converged = True
+                state = _FULL
             else:
                 break
-        if not converged:
+        if state != _FULL:
             iters += self.equilibrate()
         self.reequilibrations += reeq
         sim.time = t
