@@ -27,8 +27,9 @@ STRIP_LENGTH = 64
 MIN_STRIP = 8
 
 
-#: rows per chunk of the per-bond comparisons of :func:`_classify` (bounds its temporaries on large models)
-CHUNK_ROWS = 1 << 16
+#: rows per chunk of the per-bond comparisons of :func:`_classify`: its temporaries (about 30 B a bond of the
+#: chunk) stay a few MB, below the model's own arrays, whatever its size
+CHUNK_ROWS = 4096
 
 
 def _row_flags(row_ptr, col, sid, alive, scf, use_scf, scf_ref):
@@ -45,15 +46,15 @@ def _row_flags(row_ptr, col, sid, alive, scf, use_scf, scf_ref):
         a, b = int(row_ptr[r0]), int(row_ptr[r1])
         if a == b:
             continue
-        rows = np.repeat(np.arange(r0, r1), L[r0:r1])
+        rows = np.repeat(np.arange(r0, r1, dtype=np.int32), L[r0:r1])
         bad = alive[a:b] == 0
         if use_scf:
             bad |= scf[a:b] != scf_ref
         ok[rows[bad]] = False
         # bond k of row i against bond k + L_i: the same position of row i + 1 when the rows are equally long
-        k = np.arange(a, b)
         cand = same[rows]
-        kk, ii = k[cand], rows[cand]
+        kk = np.flatnonzero(cand) + a
+        ii = rows[cand]
         kn = kk + L[ii]
         differ = (sid[kk] != sid[kn]) | (col[kn].astype(np.int64) != col[kk].astype(np.int64) + 1)
         same[ii[differ]] = False
