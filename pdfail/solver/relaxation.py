@@ -246,8 +246,9 @@ def _measure_nodes(nodes, f, bx, by, f_old, v, u, lam, free, out):
 
 
 @nb.njit(cache=True)
-def _advance_nodes(nodes, f, bx, by, f_old, v, u, lam, free, c, first):
-    """:func:`_advance` of the listed nodes only (the others are held)."""
+def _advance_nodes(nodes, f, b, f_old, v, u, lam, free, c, first):
+    """:func:`_advance` of the listed nodes only (the others are held); ``b`` = (bx, by), read only (serial)."""
+    bx, by = b
     for i in nodes:
         for d in range(2):
             F = f[d, i] + (bx[i] if d == 0 else by[i])
@@ -469,7 +470,7 @@ class Relaxation:
             if not math.isfinite(res) or it == s.max_iterations:
                 break
             c = 0.0 if it == 0 else damping_coefficient(self._sums[0], self._sums[1])
-            _advance_nodes(moving, sim.f, ld.bx, ld.by, self.f_old, self.v, sim.u, self.lam, self.free, c, it == 0)
+            _advance_nodes(moving, sim.f, (ld.bx, ld.by), self.f_old, self.v, sim.u, self.lam, self.free, c, it == 0)
         raise NotConvergedError(
             f"adr: load step {self.step + 1}: the relaxation near the new crack faces did not converge within "
             f"{s.max_iterations} iterations (residual {res / ref if ref > 0 else math.inf:.3g} > tolerance "
