@@ -3,9 +3,9 @@
 # variants): the band member "solver adr" beside the lattice members of the atlas. docs/results.md combines the
 # two studies' bands (the larger per metric):
 #   pdfail study studies/atlas_solver.yaml --out results/atlas_solver
-# Only these two specimens: an adr run costs about 20x the explicit one on the SCB (108.8 s against 5.3 s,
-# `pdfail run scb_pmma_b30_adr --threads 1` and `pdfail run scb_pmma_b30 --threads 1`), so a solver band on every
-# atlas case would multiply its wall time several times.
+# Only these two specimens: an adr run costs 2.6x the explicit one on the SCB and 6.4x on DLSP 30 deg (the
+# side-by-side table of docs/performance.md, `python studies/scripts/ratios.py --out results/ratios`), so a solver
+# band on every atlas case would multiply its wall time several times.
 name: atlas_solver
 description: >-
   SCB beta = 30 deg and DLSP alpha = 30 deg with the five built-in criteria, fitted as in the atlas, each also
