@@ -54,7 +54,7 @@ from scipy.spatial import cKDTree
 
 from ..errors import UnstableError
 from ..model.bond_expressions import dilatation_coefficient, theta_from_sum, unit_vector
-from ..model.bond_index import bonds_of, sources_of
+from ..model.bond_index import bonds_of
 from ..model.lps import Model
 from .kernels import csr
 from .kernels.arguments import State
@@ -512,13 +512,10 @@ class Relaxation:
         # nodes near the last broken bonds relaxed (LOCAL)
         reeq, state = 0, _FULL
         while sim.criterion is not None and reeq < s.max_reequilibrations:
-            alive = sim.alive.copy() if self.local else None
             if sim.apply_criterion() > 0:
                 self.lam = fictitious_density(sim.model, sim.alive)  # crack faces change the stiffness bound
-                if alive is not None:
-                    ks = np.flatnonzero(alive != sim.alive)
-                    ends = np.unique(np.concatenate([sources_of(ks, sim.model.disc.row_ptr), sim.model.disc.col[ks]]))
-                    self.equilibrate_near(ends, s.cascade_tolerance)
+                if self.local:
+                    self.equilibrate_near(sim.broken_ends, s.cascade_tolerance)
                     state = _LOCAL
                 else:
                     iters += self.equilibrate(s.cascade_tolerance)

@@ -89,6 +89,7 @@ class Simulation:
         self.time = 0.0
         self.step_count = 0
         self.broken_pairs = 0
+        self.broken_ends = np.zeros(0, np.int64)  # end nodes of the bonds the last _apply broke (sorted)
         self._size = float(np.ptp(d.x, axis=0).max() + d.dx)
         self._ready = False
         self.ledger: EnergyLedger | None = None  # energy bookkeeping (pdfail.solver.observables), when attached
@@ -365,7 +366,8 @@ class Simulation:
 
     def _apply(self, ks: np.ndarray | None) -> None:
         """Break the proposed bonds ``ks`` (int64 indices from :func:`pdfail.criteria.containment.call_propose`);
-        bonds already broken are skipped."""
+        bonds already broken are skipped; ``broken_ends`` becomes the end nodes of those it broke."""
+        self.broken_ends = np.zeros(0, np.int64)
         if ks is None:
             return
         ks = ks[self.alive[ks] != 0]
@@ -378,6 +380,7 @@ class Simulation:
             ks, src = ks[keep], src[keep]
         if len(ks):
             ends = np.unique(np.concatenate([src, d.col[ks]]))  # K and the fast path change only here
+            self.broken_ends = ends
             before = self.ledger.before_break(self, ends) if self.ledger is not None else None
             fn, args = self._break_call(ks)
             self.broken_pairs += int(fn(*args))  # type: ignore[call-overload]

@@ -303,3 +303,27 @@ def test_local_relaxation_moves_only_the_patch_and_reaches_its_tolerance():
     F = (sim.f + np.stack([loading.bx, loading.by]))[:, moving] * relax.free[:, moving]
     assert np.sqrt((F * F).sum()) <= 1.0001e-6 * relax.ext_peak
     assert relax.local_iterations > 0
+
+
+def test_broken_ends_are_the_ends_of_the_bonds_the_criterion_broke():
+    """``Simulation.broken_ends`` (what the local relaxation starts from) holds the end nodes of exactly the bonds
+    that the last criterion application broke, and is empty after one that breaks nothing."""
+    from pdfail.model.bond_index import sources_of
+    from pdfail_plugins.critical_stretch import CriticalStretch
+
+    model = plate(40, 20, cracks=[Segment(0.014, 0.01, 0.026, 0.01)])
+    d = model.disc
+    y = d.x[:, 1]
+    top, bottom = np.flatnonzero(y > 19e-3), np.flatnonzero(y < 1e-3)
+    U = 4e-6
+    loading = Loading(d.n_nodes, [Constraint(top, 1, "displacement", U), Constraint(bottom, 1, "displacement", -U)], [])
+    for s0, breaks in ((2e-4, True), (1.0, False)):
+        sim = Simulation(model, loading, CriticalStretch({"s0": s0}), dt=1.0)
+        relax = Relaxation(sim, ADRSettings(1, tolerance=1e-6), end_time=1.0)
+        relax.prescribe(1.0)
+        relax.equilibrate()
+        alive = sim.alive.copy()
+        assert (sim.apply_criterion() > 0) == breaks
+        ks = np.flatnonzero(alive != sim.alive)
+        expect = np.unique(np.concatenate([sources_of(ks, d.row_ptr), d.col[ks]]))
+        assert np.array_equal(sim.broken_ends, expect) and (len(expect) > 0) == breaks
