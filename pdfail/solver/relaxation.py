@@ -215,16 +215,25 @@ def _measure(f, bx, by, f_old, v, u, lam, free, part):
         part[c, 3] = ext
 
 
+@nb.njit(inline="always", cache=True)
+def _advance_node(i, f, b, f_old, v, u, lam, free, c, first):
+    """The central-difference update of node i's free DOFs, and F^n of both kept for the next stiffness estimate;
+    ``b`` = (bx, by), the body forces (a tuple: read only)."""
+    bx, by = b
+    for d in range(2):
+        F = f[d, i] + (bx[i] if d == 0 else by[i])
+        if free[d, i]:
+            v[d, i] = _velocity(F, v[d, i], lam[i], c, first)
+            u[d, i] += v[d, i]
+        f_old[d, i] = F
+
+
 @nb.njit(parallel=True, cache=True)
 def _advance(f, bx, by, f_old, v, u, lam, free, c, first):
     """Central-difference update of the free DOFs (module doc); stores F^n for the next stiffness estimate."""
+    b = (bx, by)
     for i in nb.prange(f.shape[1]):
-        for d in range(2):
-            F = f[d, i] + (bx[i] if d == 0 else by[i])
-            if free[d, i]:
-                v[d, i] = _velocity(F, v[d, i], lam[i], c, first)
-                u[d, i] += v[d, i]
-            f_old[d, i] = F
+        _advance_node(i, f, b, f_old, v, u, lam, free, c, first)
 
 
 @nb.njit(cache=True)
@@ -248,14 +257,8 @@ def _measure_nodes(nodes, f, bx, by, f_old, v, u, lam, free, out):
 @nb.njit(cache=True)
 def _advance_nodes(nodes, f, b, f_old, v, u, lam, free, c, first):
     """:func:`_advance` of the listed nodes only (the others are held); ``b`` = (bx, by), read only (serial)."""
-    bx, by = b
     for i in nodes:
-        for d in range(2):
-            F = f[d, i] + (bx[i] if d == 0 else by[i])
-            if free[d, i]:
-                v[d, i] = _velocity(F, v[d, i], lam[i], c, first)
-                u[d, i] += v[d, i]
-            f_old[d, i] = F
+        _advance_node(i, f, b, f_old, v, u, lam, free, c, first)
 
 
 def amplitude(con: Constraint | DirectedConstraint, t: float) -> float:
