@@ -9,7 +9,8 @@ pairs than the first) — matches the target. A peak-force run ends once its for
 (``time.stop.after_peak_drop``, :func:`fitting_case`). Each evaluation is a normal run folder,
 ``<out>/calibration/[<calibration case>/]<criterion label>/d<delta mm>mm_m<m>/run<k>`` (the case's folder
 only with a list of entries); ``--resume`` reuses a finished one whose
-config hash matches. The fits go to ``calibration.csv``, report.md and every study run's manifest
+config hash matches, and the fit's DCB measurement (``dcb.json`` in its folder) when it was made for the same
+case, criterion, parameters and resolution. The fits go to ``calibration.csv``, report.md and every study run's manifest
 (``calibration``), and every run of the study uses its criterion's fitted strength at its resolution, carried
 from the calibration case to the run's case (``FailureCriterion.carry_strength``: the energy criterion keeps
 the fracture energy its w_c stands for across thicknesses) and set by ``FailureCriterion.with_strength``. Fits
@@ -19,6 +20,7 @@ criterion that declares no strength runs uncalibrated.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 from dataclasses import replace
@@ -35,7 +37,7 @@ from ..criteria.registry import load_criteria
 from ..errors import PdfailError
 from ..execution.dcb import case_dcb
 from ..execution.run import run_case
-from ..io.atomic import read_json, write_text
+from ..io.atomic import read_json, write_json, write_text
 from ..io.provenance import config_hash
 from .calibration_plan import case_calibration, specimen_of
 from .case_entries import case_context
@@ -141,11 +143,39 @@ def calibrate_job(job: CalibrationJob, out: str, resume: bool, threads: int | st
         rel_error=fit.achieved / job.target - 1.0,
         runs=fit.runs,
         converged=fit.converged,
-        g_eff_ratio=case_dcb(
-            job.cfg, job.criterion, cls.with_strength(job.params, fit.value), job.horizon, job.m
-        ).g_eff,
+        g_eff_ratio=_dcb_ratio(job, cls.with_strength(job.params, fit.value), folder, resume),
         note="; ".join(filter(None, [fit.note, f"{sum(reused)} runs reused" if any(reused) else ""])),
     )
+
+
+def _dcb_ratio(job: CalibrationJob, params: dict[str, Any], folder: Path, resume: bool) -> float:
+    """G_eff/G0 of the fitted strength ``params`` on the DCB of the fit's case (:func:`pdfail.execution.dcb.case_dcb`),
+    kept in the fit's folder as ``dcb.json``; ``--resume`` reuses one measured for the same case, criterion,
+    parameters and resolution, as it reuses the fit's runs."""
+    key = config_hash(
+        {
+            "case": job.cfg.model_dump(mode="json"),
+            "criterion": job.criterion,
+            "params": params,
+            "horizon": job.horizon,
+            "m": job.m,
+        }
+    )
+    path = folder / "dcb.json"
+    if resume:
+        try:
+            kept = read_json(path)
+        except (OSError, ValueError):
+            kept = None
+        if isinstance(kept, dict) and kept.get("key") == key and "g_eff" in kept:
+            return math.nan if kept["g_eff"] is None else float(kept["g_eff"])
+    res = case_dcb(job.cfg, job.criterion, params, job.horizon, job.m)
+    with contextlib.suppress(OSError):  # not kept (a full disk): measured again on the next resume
+        folder.mkdir(parents=True, exist_ok=True)
+        write_json(
+            path, {"key": key, "g_eff": res.g_eff, "g_ledger": res.g_ledger, "growth_m": res.growth, "note": res.note}
+        )
+    return res.g_eff
 
 
 # ---------------------------------------------------------------- the stage (in the parent)

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from pdfail.cli.main import main
-from pdfail.io.atomic import read_json
+from pdfail.io.atomic import read_json, write_json
 from pdfail.study.strength_fit import fit_strength
 
 from .conftest import CASE, study_dict, write_study
@@ -89,7 +89,7 @@ def test_calibration_fits_the_peak_force_at_each_resolution(calibrated):
     for r in cal.itertuples():  # the achieved value is the peak of a real run folder's history
         folder = out / "calibration" / "cs" / f"d4mm_m{r.m:g}"
         peaks = []
-        for run in sorted(folder.iterdir()):
+        for run in sorted(folder.glob("run*")):
             man = read_json(run / "manifest.json")
             h = pd.read_csv(run / "history.csv")
             peaks.append((man["criterion_resolved"]["s0_resolved"], h["top.fy_N"].abs().max()))
@@ -141,12 +141,20 @@ def test_resume_reuses_calibration_runs(calibrated, tmp_path):
     dest = tmp_path / "out"
     shutil.copytree(out, dest)
     stamps = {p: p.stat().st_mtime_ns for p in dest.glob("**/manifest.json")}
+    # the fits' DCB measurements: one kept as it was measured (a marked value shows it is read, not measured
+    # again), one made for other parameters (measured again)
+    kept, stale = (dest / "calibration" / "cs" / f"d4mm_m{m}" / "dcb.json" for m in (2, 3))
+    write_json(kept, {**read_json(kept), "g_eff": 0.123})
+    write_json(stale, {**read_json(stale), "key": "another fit"})
     again = execute_study(expand_study(path), dest, executor="local", workers=2, resume=True, progress=None,
                           report=write_outputs)
     assert {p: p.stat().st_mtime_ns for p in dest.glob("**/manifest.json")} == stamps  # nothing ran again
     cal = pd.read_csv(dest / "calibration.csv")
     assert all(f"{n} runs reused" in note for n, note in zip(cal["runs"], cal["note"], strict=True))
     assert pd.read_csv(out / "calibration.csv")["value"].tolist() == cal["value"].tolist()
+    first = pd.read_csv(out / "calibration.csv").set_index("m")["g_eff_ratio"]
+    g = cal.set_index("m")["g_eff_ratio"]
+    assert g[2] == 0.123 and g[3] == pytest.approx(first[3], rel=1e-12) and read_json(stale)["key"] != "another fit"
     assert {k: v["peak_force_N"] for k, v in again.items()} == {k: v["peak_force_N"] for k, v in rows.items()}
 
 
@@ -215,7 +223,7 @@ def test_initiation_time_calibration_matches_the_first_broken_bond(tmp_path):
     execute_study(st, tmp_path / "out", executor="local", workers=1, progress=None, report=write_outputs)
     (fit,) = pd.read_csv(tmp_path / "out" / "calibration.csv").itertuples()
     assert fit.converged and abs(fit.achieved / 20.0 - 1) <= 0.05
-    runs = sorted((tmp_path / "out" / "calibration" / "cs" / "d4mm_m3").iterdir())
+    runs = sorted((tmp_path / "out" / "calibration" / "cs" / "d4mm_m3").glob("run*"))
     firsts = []
     for run in runs:  # the achieved time is the first step at which a bond broke in one of the runs
         h = pd.read_csv(run / "history.csv")
