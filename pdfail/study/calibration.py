@@ -8,10 +8,10 @@ calibration case's observable — the peak force of a node set along a component
 pairs than the first) — matches the target. A peak-force run ends once its force has fallen after the peak
 (``time.stop.after_peak_drop``, :func:`fitting_case`). Each evaluation is a normal run folder,
 ``<out>/calibration/[<calibration case>/]<criterion label>/d<delta mm>mm_m<m>/run<k>`` (the case's folder
-only with a list of entries); ``--resume`` reuses a finished one whose
-config hash matches, and the fit's DCB measurement (``dcb.json`` in its folder) when it was made for the same
-case, criterion, parameters and resolution. The fits go to ``calibration.csv``, report.md and every study run's manifest
-(``calibration``), and every run of the study uses its criterion's fitted strength at its resolution, carried
+only with a list of entries); ``--resume`` reuses a finished one whose config hash matches, and the fit's DCB
+measurement (``dcb.json`` in its folder) when it was made for the same case, criterion, parameters and
+resolution. The fits go to ``calibration.csv``, report.md and every study run's manifest (``calibration``),
+and every run of the study uses its criterion's fitted strength at its resolution, carried
 from the calibration case to the run's case (``FailureCriterion.carry_strength``: the energy criterion keeps
 the fracture energy its w_c stands for across thicknesses) and set by ``FailureCriterion.with_strength``. Fits
 that differ only in their criterion's strength (two labels of one criterion) are one fit, run once. A
@@ -149,9 +149,9 @@ def calibrate_job(job: CalibrationJob, out: str, resume: bool, threads: int | st
 
 
 def _dcb_ratio(job: CalibrationJob, params: dict[str, Any], folder: Path, resume: bool) -> float:
-    """G_eff/G0 of the fitted strength ``params`` on the DCB of the fit's case (:func:`pdfail.execution.dcb.case_dcb`),
-    kept in the fit's folder as ``dcb.json``; ``--resume`` reuses one measured for the same case, criterion,
-    parameters and resolution, as it reuses the fit's runs."""
+    """G_eff/G0 of the fitted strength ``params`` on the DCB of the fit's case
+    (:func:`pdfail.execution.dcb.case_dcb`), kept in the fit's folder as ``dcb.json``; ``--resume`` reuses one
+    measured for the same case, criterion, parameters and resolution, as it reuses the fit's runs."""
     key = config_hash(
         {
             "case": job.cfg.model_dump(mode="json"),
