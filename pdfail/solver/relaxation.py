@@ -191,28 +191,37 @@ def _velocity(F, v, lam, c, first):
     return ((2.0 - c) * v + 2.0 * F / lam) / (2.0 + c)
 
 
+@nb.njit(inline="always", cache=True)
+def _add_node_sums(i, f, b, f_old, v, u, lam, free, sums):
+    """``sums`` = (Σ u ¹K u, Σ u², Σ F², Σ F_ext²) with node i's degrees of freedom added, in their order: F² and
+    F_ext = b over its free ones, the reaction F² over its prescribed ones; ``b`` = (bx, by), read only."""
+    bx, by = b
+    num, den, res, ext = sums
+    for d in range(2):
+        bd = bx[i] if d == 0 else by[i]
+        F = f[d, i] + bd
+        if free[d, i]:
+            res += F * F
+            ext += bd * bd
+            den += u[d, i] * u[d, i]
+            if v[d, i] != 0.0:
+                num += _local_stiffness(F, f_old[d, i], lam[i], v[d, i]) * u[d, i] * u[d, i]
+        else:
+            ext += F * F
+    return num, den, res, ext
+
+
 @nb.njit(parallel=True, cache=True)
 def _measure(f, bx, by, f_old, v, u, lam, free, part):
     """Per chunk: Σ u ¹K u, Σ u², Σ F² over the free DOFs, Σ F_ext² (body forces free, reactions prescribed)."""
     n = f.shape[1]
+    b = (bx, by)
     for c in nb.prange(part.shape[0]):
-        num = den = res = ext = 0.0
+        sums = (0.0, 0.0, 0.0, 0.0)
         for i in range(c * CHUNK, min(n, (c + 1) * CHUNK)):
-            for d in range(2):
-                b = bx[i] if d == 0 else by[i]
-                F = f[d, i] + b
-                if free[d, i]:
-                    res += F * F
-                    ext += b * b
-                    den += u[d, i] * u[d, i]
-                    if v[d, i] != 0.0:
-                        num += _local_stiffness(F, f_old[d, i], lam[i], v[d, i]) * u[d, i] * u[d, i]
-                else:
-                    ext += F * F
-        part[c, 0] = num
-        part[c, 1] = den
-        part[c, 2] = res
-        part[c, 3] = ext
+            sums = _add_node_sums(i, f, b, f_old, v, u, lam, free, sums)
+        for k in range(4):
+            part[c, k] = sums[k]
 
 
 @nb.njit(inline="always", cache=True)
@@ -238,20 +247,14 @@ def _advance(f, bx, by, f_old, v, u, lam, free, c, first):
 
 @nb.njit(cache=True)
 def _measure_nodes(nodes, f, bx, by, f_old, v, u, lam, free, out):
-    """:func:`_measure` over the free DOFs of the listed nodes, in their order (serial): out = (Σ u ¹K u, Σ u²,
-    Σ F²)."""
-    num = den = res = 0.0
+    """:func:`_measure` over the listed nodes, in their order (serial): out = (Σ u ¹K u, Σ u², Σ F²) of their
+    free DOFs."""
+    b = (bx, by)
+    sums = (0.0, 0.0, 0.0, 0.0)
     for i in nodes:
-        for d in range(2):
-            if free[d, i]:
-                F = f[d, i] + (bx[i] if d == 0 else by[i])
-                res += F * F
-                den += u[d, i] * u[d, i]
-                if v[d, i] != 0.0:
-                    num += _local_stiffness(F, f_old[d, i], lam[i], v[d, i]) * u[d, i] * u[d, i]
-    out[0] = num
-    out[1] = den
-    out[2] = res
+        sums = _add_node_sums(i, f, b, f_old, v, u, lam, free, sums)
+    for k in range(3):
+        out[k] = sums[k]
 
 
 @nb.njit(cache=True)
