@@ -72,12 +72,17 @@ def pair_slots(row_ptr: np.ndarray, col: np.ndarray, blocks: list[tuple[int, int
     return layout
 
 
+def ranks(counts: np.ndarray) -> np.ndarray:
+    """0, 1, ..., counts[r] - 1 for every r, concatenated: each item's place within its group."""
+    return np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+
+
 def slot_bonds(row_ptr: np.ndarray, layout: np.ndarray) -> np.ndarray:
     """The bond of each slot of a slot layout (int64): the inverse of the layout."""
     held = layout[2]
     slots = int(held.sum())
     nodes = np.repeat(np.arange(len(held)), held)
-    u = np.arange(slots) - np.repeat(np.cumsum(held) - held, held)
+    u = ranks(held)
     out = np.empty(slots, np.int64)
     out[layout[0, nodes] + u * layout[1, nodes]] = row_ptr[nodes + 1] - held[nodes] + u
     return out

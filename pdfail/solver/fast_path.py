@@ -17,7 +17,7 @@ import itertools
 import numba as nb
 import numpy as np
 
-from ..model.bond_index import bonds_of
+from ..model.bond_index import bonds_of, ranks
 from ..model.lps import Model
 from .kernels.arguments import StripTables
 
@@ -98,16 +98,10 @@ def _classify(row_ptr, col, sid, alive, scf, use_scf, scf_ref, S, strip_length, 
     pattern = np.concatenate(patterns) if patterns else np.zeros(0, np.int64)
     node_strip = np.full(n, -1, np.int32)
     if len(start):
-        node_strip[np.repeat(start, length) + _ranks(length)] = np.repeat(np.arange(len(start), dtype=np.int32), length)
+        node_strip[np.repeat(start, length) + ranks(length)] = np.repeat(np.arange(len(start), dtype=np.int32), length)
     if not NS:  # the kernels index pattern 0 even when no strip uses it
         NS, SID, D = [0], [np.zeros(S, np.int64)], [np.zeros(S, np.int64)]
     return start, length, pattern, np.array(NS, np.int64), np.array(SID), np.array(D), node_strip
-
-
-def _ranks(length):
-    """0, 1, ..., length[r] - 1 for every r, concatenated."""
-    ends = np.cumsum(length)
-    return np.arange(int(ends[-1])) - np.repeat(ends - length, length)
 
 
 @nb.njit(cache=True)
